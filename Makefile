@@ -1,0 +1,38 @@
+# Quick start: `make reports` (paper scenarios -> reports/paper/) and `make test`.
+# Both create .venv and install the package on first use.
+PYTHON ?= python3
+VENV := .venv
+BIN := $(VENV)/bin
+STAMP := $(VENV)/.installed-stamp
+PAPER_SCENARIOS := $(wildcard scenarios/paper/*.yaml)
+
+.PHONY: setup reports test lint bench clean
+
+$(STAMP): pyproject.toml
+	$(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet --upgrade pip
+	$(BIN)/python -m pip install --quiet -e '.[dev]'
+	touch $(STAMP)
+
+setup: $(STAMP)
+
+reports: $(STAMP)
+	@for f in $(PAPER_SCENARIOS); do \
+		echo "gocfdr run $$f"; \
+		$(BIN)/gocfdr run $$f --out reports/paper/$$(basename $$f .yaml) --quiet || exit 1; \
+	done
+	@echo "reports written under reports/paper/"
+
+lint: $(STAMP)
+	$(BIN)/ruff check gocfdr_des tests
+	$(BIN)/ruff format --check gocfdr_des tests
+
+test: $(STAMP)
+	$(BIN)/ruff check gocfdr_des tests
+	MPLBACKEND=Agg $(BIN)/python -m pytest
+
+bench: $(STAMP)
+	$(BIN)/gocfdr bench
+
+clean:
+	rm -rf $(VENV) .pytest_cache .ruff_cache .hypothesis

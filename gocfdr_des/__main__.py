@@ -1,0 +1,5 @@
+import sys
+
+from gocfdr_des.cli import main
+
+sys.exit(main())

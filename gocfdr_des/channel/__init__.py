@@ -1,0 +1,31 @@
+"""Radio channel models: path loss, fading, link budget and the SimPy link object."""
+
+from gocfdr_des.channel.budget import (
+    LinkBudget,
+    LinkBudgetPoint,
+    noise_power_dbm,
+    shannon_rate_bps,
+)
+from gocfdr_des.channel.fading import NakagamiPowerGain
+from gocfdr_des.channel.link import Link
+from gocfdr_des.channel.pathloss import (
+    check_model_name,
+    free_space_path_loss_db,
+    model_names,
+    path_loss_db,
+    shadow_fading_sigma_db,
+)
+
+__all__ = [
+    "Link",
+    "LinkBudget",
+    "LinkBudgetPoint",
+    "NakagamiPowerGain",
+    "check_model_name",
+    "free_space_path_loss_db",
+    "model_names",
+    "noise_power_dbm",
+    "path_loss_db",
+    "shadow_fading_sigma_db",
+    "shannon_rate_bps",
+]

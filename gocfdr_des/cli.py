@@ -1,0 +1,197 @@
+"""The ``gocfdr`` command line: each subcommand is one library call.
+
+Exit status: 0 ok, 2 bad input (one message, no traceback), 1 internal error.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from collections.abc import Sequence
+from pathlib import Path
+
+from gocfdr_des import __version__
+from gocfdr_des.errors import ScenarioError
+
+EXIT_OK, EXIT_INTERNAL, EXIT_BAD_INPUT = 0, 1, 2
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message: str) -> None:  # argparse exits 2 already; keep one line
+        self.print_usage(sys.stderr)
+        self.exit(EXIT_BAD_INPUT, f"gocfdr: error: {message}\n")
+
+
+def _cmd_run(args: argparse.Namespace) -> int:
+    from gocfdr_des.runner import run
+
+    result = run(args.scenario, args.out, overrides=args.set, progress=not args.quiet)
+    thresholds = result.thresholds
+    if not args.quiet:
+        print(f"wrote {args.out}/report.md", file=sys.stderr)
+        if "B1_hz" in thresholds:
+            print(
+                f"B1 = {thresholds['B1_hz'] / 1e6:.4g} MHz, "
+                f"B2 = {thresholds['B2_hz'] / 1e6:.4g} MHz",
+                file=sys.stderr,
+            )
+    return EXIT_OK
+
+
+def _cmd_validate(args: argparse.Namespace) -> int:
+    from gocfdr_des.scenario.loader import load_scenario
+
+    for path in args.scenario:
+        scenario = load_scenario(path, args.set)
+        print(
+            f"{path}: ok ({len(scenario.points)} sweep point(s), schemes: "
+            f"{', '.join(scenario.spec.schemes)})"
+        )
+    return EXIT_OK
+
+
+def _cmd_schema(args: argparse.Namespace) -> int:
+    from gocfdr_des.scenario.schema import ScenarioSpec
+
+    print(json.dumps(ScenarioSpec.model_json_schema(by_alias=True), indent=2))
+    return EXIT_OK
+
+
+def _cmd_link(args: argparse.Namespace) -> int:
+    from gocfdr_des import units
+    from gocfdr_des.channel.budget import LinkBudget
+    from gocfdr_des.channel.fading import NakagamiPowerGain
+    from gocfdr_des.channel.pathloss import check_model_name
+
+    budget = LinkBudget(
+        carrier_hz=_positive(
+            units.to_canonical(args.carrier, "frequency", path="--carrier"), "--carrier"
+        ),
+        distance_m=_positive(
+            units.to_canonical(args.distance, "length", path="--distance"), "--distance"
+        ),
+        tx_power_dbm=units.power_dbm(args.tx_power, path="--tx-power"),
+        path_loss_model=check_model_name(args.model, path="--model"),
+        noise_psd_dbm_per_hz=units.psd_dbm_per_hz(args.noise_psd, path="--noise-psd"),
+        noise_figure_db=units.ratio_db(args.noise_figure, path="--noise-figure"),
+        fading=NakagamiPowerGain(m=args.m, omega=args.omega),
+        check_validity=not args.no_validity_check,
+    )
+    bandwidth_hz = _positive(
+        units.to_canonical(args.bandwidth, "frequency", path="--bandwidth"), "--bandwidth"
+    )
+    payload_bytes = units.to_canonical(args.payload, "information", path="--payload")
+    point = budget.at(bandwidth_hz)
+    out = {
+        **point.as_dict(),
+        "payload_bytes": payload_bytes,
+        "transfer_time_s": point.transfer_time_s(payload_bytes),
+    }
+    if args.json:
+        print(json.dumps(out, indent=2))
+    else:
+        width = max(len(k) for k in out)
+        for key, value in out.items():
+            shown = f"{value:.6g}" if isinstance(value, float) else str(value)
+            print(f"{key:<{width}}  {shown}")
+    return EXIT_OK
+
+
+def _positive(value: float, flag: str) -> float:
+    if not value > 0:
+        raise ScenarioError(f"{value:g} must be > 0", path=flag)
+    return value
+
+
+def _cmd_report(args: argparse.Namespace) -> int:
+    from gocfdr_des.reporting.report import write_reports
+
+    path = Path(args.dir)
+    if not (path / "breakdown.csv").is_file():
+        raise ScenarioError("no breakdown.csv here; run `gocfdr run` first", source=str(path))
+    print(write_reports(path))
+    return EXIT_OK
+
+
+def _cmd_bench(args: argparse.Namespace) -> int:
+    from gocfdr_des.bench import run_benchmark
+
+    print(run_benchmark(simulated_s=args.simulated_s, repeats=args.repeats))
+    return EXIT_OK
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = _Parser(prog="gocfdr", description=__doc__.splitlines()[0])
+    parser.add_argument("--version", action="version", version=f"gocfdr-des {__version__}")
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+
+    def overrides(p: argparse.ArgumentParser) -> None:
+        p.add_argument(
+            "--set",
+            action="append",
+            default=[],
+            metavar="KEY=VALUE",
+            help="override a dotted YAML key, e.g. channel.uplink.bandwidth='24 MHz'",
+        )
+
+    p = sub.add_parser("run", help="simulate a scenario and write tables, plots and a report")
+    p.add_argument("scenario")
+    p.add_argument("--out", required=True, help="output directory")
+    p.add_argument("--quiet", action="store_true", help="no progress bar or summary")
+    overrides(p)
+    p.set_defaults(func=_cmd_run)
+
+    p = sub.add_parser("validate", help="check scenario files without running them")
+    p.add_argument("scenario", nargs="+")
+    overrides(p)
+    p.set_defaults(func=_cmd_validate)
+
+    p = sub.add_parser("schema", help="print the scenario JSON Schema")
+    p.set_defaults(func=_cmd_schema)
+
+    p = sub.add_parser("link", help="print a link budget (Sec. III-D)")
+    p.add_argument("--carrier", default="3.5 GHz")
+    p.add_argument("--distance", default="50 m")
+    p.add_argument("--tx-power", default="24 dBm")
+    p.add_argument("--bandwidth", default="1 MHz")
+    p.add_argument("--noise-psd", default="-174 dBm/Hz")
+    p.add_argument("--noise-figure", default="0 dB")
+    p.add_argument("--model", default="inf_dl_own", help="path-loss model name")
+    p.add_argument("--m", type=float, default=1.0, help="Nakagami shape")
+    p.add_argument("--omega", type=float, default=1.0, help="Nakagami scale (mean power gain)")
+    p.add_argument("--payload", default="0 byte", help="payload, e.g. '10368000 byte' or '1 MB'")
+    p.add_argument("--no-validity-check", action="store_true")
+    p.add_argument("--json", action="store_true", help="print JSON")
+    p.set_defaults(func=_cmd_link)
+
+    p = sub.add_parser("report", help="rebuild the report of a run directory from its files")
+    p.add_argument("dir")
+    p.set_defaults(func=_cmd_report)
+
+    p = sub.add_parser("bench", help="DES throughput against a bare SimPy model")
+    p.add_argument("--simulated-s", type=float, default=2000.0)
+    p.add_argument("--repeats", type=int, default=3)
+    p.set_defaults(func=_cmd_bench)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    try:
+        return args.func(args)
+    except ScenarioError as exc:
+        print(f"gocfdr: error: {exc}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except ValueError as exc:  # invalid numeric arguments from model constructors
+        if args.command == "link":
+            print(f"gocfdr: error: {exc}", file=sys.stderr)
+            return EXIT_BAD_INPUT
+        raise
+    except KeyboardInterrupt:
+        print("gocfdr: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

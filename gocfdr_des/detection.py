@@ -1,0 +1,76 @@
+"""The detection model of one scenario point: what each step of a scheme costs.
+
+Answers questions only (how long does this stage take, how many bytes does this step
+carry, what is the uplink rate); the SimPy processes in :mod:`gocfdr_des.sim` decide when.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cached_property
+
+from gocfdr_des.channel.budget import LinkBudget
+from gocfdr_des.channel.fading import NakagamiPowerGain
+from gocfdr_des.payload import Payloads, payloads
+from gocfdr_des.scenario.schema import LinkConfig, ScenarioSpec
+from gocfdr_des.stages import SCHEMES, Step
+
+
+def link_budget(config: LinkConfig) -> LinkBudget:
+    """The :class:`LinkBudget` of a validated link section."""
+    return LinkBudget(
+        carrier_hz=config.carrier_hz,
+        distance_m=config.distance_m,
+        tx_power_dbm=config.tx_power_dbm,
+        path_loss_model=config.path_loss,
+        noise_psd_dbm_per_hz=config.noise_psd_dbm_per_hz,
+        noise_figure_db=config.noise_figure_db,
+        fading=NakagamiPowerGain(config.fading.m, config.fading.omega),
+        check_validity=config.check_validity,
+    )
+
+
+@dataclass(frozen=True)
+class CostedStep:
+    """A scheme step with its deterministic duration and (for transfers) payload."""
+
+    step: Step
+    duration_s: float
+    payload_bytes: int | None
+    representation: str | None
+
+
+class DetectionModel:
+    """Costs of every scheme of one scenario point at one bandwidth."""
+
+    def __init__(self, spec: ScenarioSpec, bandwidth_hz: float | None = None):
+        self.spec = spec
+        self.bandwidth_hz = bandwidth_hz or spec.channel.uplink.bandwidth_hz
+        self.uplink = link_budget(spec.channel.uplink)
+
+    @cached_property
+    def payloads(self) -> Payloads:
+        return payloads(self.spec)
+
+    def representation_name(self, payload_key: str) -> str:
+        """Name of the uplinked representation (``raw`` resolves to rgbd / point_cloud)."""
+        return self.payloads.edge_input if payload_key == "raw" else payload_key
+
+    def stage_cost_s(self, location: str, stage: str) -> float:
+        device = self.spec.hardware.ue if location == "ue" else self.spec.hardware.edge
+        return device.stages_s[stage]
+
+    def costed_steps(self, scheme: str, bandwidth_hz: float | None = None) -> list[CostedStep]:
+        bandwidth_hz = bandwidth_hz or self.bandwidth_hz
+        out = []
+        for step in SCHEMES[scheme]:
+            if step.is_transfer:
+                assert step.payload is not None
+                size = self.payloads.of(step.payload)
+                duration = self.uplink.transfer_time_s(size, bandwidth_hz)
+                out.append(CostedStep(step, duration, size, self.representation_name(step.payload)))
+            else:
+                out.append(
+                    CostedStep(step, self.stage_cost_s(step.location, step.stage), None, None)
+                )
+        return out

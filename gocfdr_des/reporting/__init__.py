@@ -1,0 +1,1 @@
+"""Tables, figures and reports, built from saved results only."""

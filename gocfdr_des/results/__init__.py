@@ -1,0 +1,1 @@
+"""Result records and the on-disk results of a run (no simulation code here)."""

@@ -1,0 +1,87 @@
+"""The on-disk results of one run: tidy CSV tables plus JSON side files.
+
+Reporting reads only these files; nothing here imports the simulator.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import tempfile
+from pathlib import Path
+from typing import Any
+
+import pandas as pd
+
+BREAKDOWN_CSV = "breakdown.csv"
+TRACE_CSV = "trace.csv"
+FRAMES_CSV = "frames.csv"
+CURVES_CSV = "curves.csv"
+LINK_BUDGET_CSV = "link_budget.csv"
+THRESHOLDS_JSON = "thresholds.json"
+MANIFEST_JSON = "manifest.json"
+SCENARIO_JSON = "scenario.resolved.json"
+REFERENCE_JSON = "reference.json"
+
+
+def _json_safe(value: Any) -> Any:
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    if isinstance(value, dict):
+        return {k: _json_safe(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [_json_safe(v) for v in value]
+    return value
+
+
+def _atomic_write_text(path: Path, text: str) -> None:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.")
+    with os.fdopen(fd, "w", encoding="utf-8") as handle:
+        handle.write(text)
+    os.replace(tmp, path)
+
+
+def write_json(path: Path, data: Any) -> None:
+    _atomic_write_text(path, json.dumps(_json_safe(data), indent=2, sort_keys=False) + "\n")
+
+
+def read_json(path: Path) -> Any:
+    return json.loads(path.read_text(encoding="utf-8"))
+
+
+def write_table(path: Path, frame: pd.DataFrame) -> None:
+    _atomic_write_text(path, frame.to_csv(index=False, float_format="%.10g"))
+
+
+def read_table(path: Path) -> pd.DataFrame:
+    return pd.read_csv(path)
+
+
+class RunStore:
+    """Paths and readers of one run directory."""
+
+    def __init__(self, out_dir: str | Path):
+        self.dir = Path(out_dir)
+
+    def path(self, name: str) -> Path:
+        return self.dir / name
+
+    def exists(self, name: str) -> bool:
+        return self.path(name).is_file()
+
+    def table(self, name: str) -> pd.DataFrame:
+        return read_table(self.path(name))
+
+    def json(self, name: str) -> Any:
+        return read_json(self.path(name))
+
+    def write_table(self, name: str, frame: pd.DataFrame) -> None:
+        write_table(self.path(name), frame)
+
+    def write_json(self, name: str, data: Any) -> None:
+        write_json(self.path(name), data)
+
+    def write_text(self, name: str, text: str) -> None:
+        _atomic_write_text(self.path(name), text)

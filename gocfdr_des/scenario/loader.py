@@ -1,0 +1,174 @@
+"""One config pipeline: YAML -> overrides -> profile includes -> ScenarioSpec -> sweep points.
+
+Only ``yaml.safe_load`` is used, so YAML tags that construct Python objects are refused.
+"""
+
+from __future__ import annotations
+
+import copy
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import yaml
+from pydantic import ValidationError
+
+from gocfdr_des.errors import ScenarioError
+from gocfdr_des.scenario.errors import format_validation_error
+from gocfdr_des.scenario.schema import DeviceConfig, ScenarioSpec
+from gocfdr_des.scenario.sweep import expand_sweep
+
+
+@dataclass(frozen=True)
+class Point:
+    """One sweep point: its index, the dotted overrides that define it, and its checked spec."""
+
+    index: int
+    overrides: dict[str, Any]
+    spec: ScenarioSpec
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """A loaded scenario: the base spec, its sweep points, and where it came from."""
+
+    spec: ScenarioSpec
+    points: tuple[Point, ...]
+    source: str
+    base_dir: Path
+    raw: dict[str, Any] = field(repr=False)
+
+    @property
+    def name(self) -> str:
+        return self.spec.name
+
+    @property
+    def swept_keys(self) -> list[str]:
+        keys: list[str] = []
+        for point in self.points:
+            keys.extend(k for k in point.overrides if k not in keys)
+        return keys
+
+
+def read_yaml(path: Path, *, what: str = "scenario") -> Any:
+    if not path.is_file():
+        raise ScenarioError(f"{what} file not found", source=str(path))
+    text = path.read_text(encoding="utf-8")
+    try:
+        return yaml.safe_load(text)
+    except yaml.constructor.ConstructorError as exc:
+        mark = exc.problem_mark
+        where = f" at line {mark.line + 1}" if mark else ""
+        raise ScenarioError(
+            f"YAML tag not allowed{where}: {exc.problem} (only plain YAML data is accepted)",
+            source=str(path),
+        ) from None
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
+        problem = getattr(exc, "problem", None) or str(exc)
+        raise ScenarioError(f"YAML syntax error{where}: {problem}", source=str(path)) from None
+
+
+def set_dotted(data: dict[str, Any], key: str, value: Any, *, path: str) -> None:
+    """Set ``a.b.c`` in nested dicts, creating levels; validation catches unknown keys."""
+    parts = key.split(".")
+    if not all(parts):
+        raise ScenarioError(f"malformed key {key!r}", path=path)
+    node = data
+    for part in parts[:-1]:
+        child = node.get(part)
+        if child is None:
+            child = node[part] = {}
+        if not isinstance(child, dict):
+            raise ScenarioError(f"{part!r} in {key!r} is not a mapping", path=path)
+        node = child
+    node[parts[-1]] = value
+
+
+def parse_override(text: str) -> tuple[str, Any]:
+    """``key=value`` with the value read as YAML (``24 MHz`` stays a string, ``3`` an int)."""
+    if "=" not in text:
+        raise ScenarioError(f"override {text!r} must look like key=value", path="--set")
+    key, _, value_text = text.partition("=")
+    try:
+        value = yaml.safe_load(value_text) if value_text.strip() else ""
+    except yaml.YAMLError:
+        value = value_text
+    return key.strip(), value
+
+
+def _resolve_profiles(data: dict[str, Any], base_dir: Path) -> dict[str, Any]:
+    """Merge each ``hardware.<device>.profile`` file under that device's inline keys."""
+    hardware = data.get("hardware")
+    if not isinstance(hardware, dict):
+        return data
+    for device_key, device in hardware.items():
+        if not isinstance(device, dict) or not device.get("profile"):
+            continue
+        path_str = f"hardware.{device_key}.profile"
+        profile_ref = device["profile"]
+        if not isinstance(profile_ref, str):
+            raise ScenarioError(f"expected a file name, got {profile_ref!r}", path=path_str)
+        profile_path = (base_dir / profile_ref).resolve()
+        if not profile_path.is_file():
+            raise ScenarioError(
+                f"profile file {profile_ref!r} not found (looked for {profile_path})",
+                path=path_str,
+            )
+        loaded = read_yaml(profile_path, what="profile")
+        if not isinstance(loaded, dict):
+            raise ScenarioError("a profile file must be a mapping", source=str(profile_path))
+        try:
+            profile = DeviceConfig.model_validate(loaded)
+        except ValidationError as exc:
+            raise ScenarioError(
+                format_validation_error(exc, DeviceConfig), source=str(profile_path)
+            ) from None
+        merged = {k: v for k, v in loaded.items() if k != "stages"}
+        merged.update({k: v for k, v in device.items() if k != "stages"})
+        merged["stages"] = {**loaded.get("stages", {}), **(device.get("stages") or {})}
+        merged["profile"] = profile_ref
+        merged.setdefault("name", profile.name)
+        hardware[device_key] = merged
+    return data
+
+
+def validate_spec(data: Any, *, base_dir: Path, source: str, prefix: str = "") -> ScenarioSpec:
+    if not isinstance(data, dict):
+        raise ScenarioError("the scenario must be a YAML mapping at the top level", source=source)
+    data = _resolve_profiles(copy.deepcopy(data), base_dir)
+    try:
+        return ScenarioSpec.model_validate(data)
+    except ValidationError as exc:
+        message = format_validation_error(exc, ScenarioSpec)
+        if prefix:
+            message = f"{prefix}:\n{message}"
+        raise ScenarioError(message, source=source) from None
+
+
+def load_scenario(path: str | Path, overrides: list[str] | None = None) -> Scenario:
+    """Load, override, validate and expand a scenario file (the only way into the engine)."""
+    path = Path(path)
+    raw = read_yaml(path)
+    if not isinstance(raw, dict):
+        raise ScenarioError(
+            "the scenario must be a YAML mapping at the top level", source=str(path)
+        )
+    for text in overrides or []:
+        key, value = parse_override(text)
+        set_dotted(raw, key, value, path=f"--set {key}")
+    base_dir = path.resolve().parent
+    spec = validate_spec(raw, base_dir=base_dir, source=str(path))
+    base = {k: v for k, v in raw.items() if k != "sweep"}
+    points = []
+    for index, point_overrides in enumerate(expand_sweep(spec.sweep, source=str(path))):
+        data = copy.deepcopy(base)
+        for key, value in point_overrides.items():
+            set_dotted(data, key, value, path=f"sweep.{key}")
+        label = ", ".join(f"{k}={v}" for k, v in point_overrides.items())
+        point_spec = validate_spec(
+            data, base_dir=base_dir, source=str(path), prefix=f"sweep point {index} ({label})"
+        )
+        points.append(Point(index, point_overrides, point_spec))
+    return Scenario(spec, tuple(points), str(path), base_dir, raw)

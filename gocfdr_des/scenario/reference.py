@@ -1,0 +1,43 @@
+"""Published values to compare a run against (a "paper" column; never an output)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from pydantic import Field, ValidationError
+
+from gocfdr_des.errors import ScenarioError
+from gocfdr_des.scenario.errors import format_validation_error
+from gocfdr_des.scenario.loader import read_yaml
+from gocfdr_des.scenario.quantities import FrequencyHz
+from gocfdr_des.scenario.schema import StrictModel
+from gocfdr_des.stages import SchemeId
+
+
+class ReferenceCell(StrictModel):
+    """One published cell: an exact value, or an upper bound for cells printed as ``<1``."""
+
+    bandwidth_hz: FrequencyHz = Field(alias="bandwidth")
+    scheme: SchemeId
+    stage: str
+    latency_ms: float | None = None
+    below_ms: float | None = None
+
+
+class ReferenceThresholds(StrictModel):
+    B1_hz: FrequencyHz | None = Field(None, alias="B1")
+    B2_hz: FrequencyHz | None = Field(None, alias="B2")
+
+
+class Reference(StrictModel):
+    source: str
+    cells: list[ReferenceCell] = Field(default_factory=list)
+    thresholds: ReferenceThresholds = ReferenceThresholds()
+
+
+def load_reference(path: Path) -> Reference:
+    data = read_yaml(path, what="reference")
+    try:
+        return Reference.model_validate(data)
+    except ValidationError as exc:
+        raise ScenarioError(format_validation_error(exc, Reference), source=str(path)) from None

@@ -1,0 +1,79 @@
+"""The processing stages of fault detection (paper Sec. III-C, Table II) and the schemes.
+
+A scheme is declarative: an ordered list of steps, each a compute stage on a device or a
+transfer on the uplink, and whether it runs for every frame or only for the frame that
+shows the fault (GoC transmits only when the 3D-SG shows an unexpected change, Sec. III-C).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Literal
+
+#: compute stages, in pipeline order, with the label Table II gives them
+STAGE_LABELS: dict[str, str] = {
+    "segmentation": "Object Detection and Segmentation",
+    "back_projection": "Back Projection",
+    "sg_extraction": "3D-SG Extraction",
+    "edge_point_extraction": "Edge Point Extraction",
+}
+UPLINK_STAGE = "uplink"
+END_TO_END_STAGE = "end_to_end"
+FRAME_WAIT_STAGE = "frame_wait"
+QUEUEING_STAGE = "queueing"
+
+Location = Literal["ue", "uplink", "edge"]
+When = Literal["always", "on_fault"]
+SchemeId = Literal["local_task", "local_motion", "edge"]
+SCHEME_IDS: tuple[str, ...] = ("local_task", "local_motion", "edge")
+SCHEME_LABELS: dict[str, str] = {
+    "local_task": "Local Computing for Task-level Fault",
+    "local_motion": "Local Computing for Motion-level Fault",
+    "edge": "Edge Computing",
+}
+#: which fault level each scheme serves (edge serves both, Sec. IV-C)
+SCHEME_FAULT_LEVELS: dict[str, tuple[str, ...]] = {
+    "local_task": ("task",),
+    "local_motion": ("motion",),
+    "edge": ("task", "motion"),
+}
+
+
+@dataclass(frozen=True)
+class Step:
+    """One step of a scheme: a compute ``stage`` at ``location`` or an uplink of ``payload``."""
+
+    stage: str
+    location: Location
+    when: When = "always"
+    payload: str | None = None  # representation name, for uplink steps
+
+    @property
+    def is_transfer(self) -> bool:
+        return self.location == "uplink"
+
+
+_EXTRACTION = ("segmentation", "back_projection", "sg_extraction")
+
+#: Sec. IV-C: the three detection schemes as pipelines of steps
+SCHEMES: dict[str, tuple[Step, ...]] = {
+    "local_task": (
+        *(Step(stage, "ue") for stage in _EXTRACTION),
+        Step(UPLINK_STAGE, "uplink", "on_fault", payload="scene_graph"),
+    ),
+    "local_motion": (
+        *(Step(stage, "ue") for stage in _EXTRACTION),
+        Step("edge_point_extraction", "ue", "on_fault"),
+        Step(UPLINK_STAGE, "uplink", "on_fault", payload="edge_points"),
+    ),
+    "edge": (
+        Step(UPLINK_STAGE, "uplink", payload="raw"),
+        *(Step(stage, "edge") for stage in _EXTRACTION),
+        Step("edge_point_extraction", "edge", "on_fault"),
+    ),
+}
+
+
+def required_stages(scheme: str, location: Location) -> list[str]:
+    """Compute stages ``scheme`` runs at ``location``."""
+    return [s.stage for s in SCHEMES[scheme] if s.location == location]
