@@ -5,6 +5,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed-stamp
 PAPER_SCENARIOS := $(wildcard scenarios/paper/*.yaml)
+EXAMPLE_SCENARIOS := $(wildcard scenarios/examples/*.yaml)
 
 .PHONY: setup reports test lint bench clean
 
@@ -21,7 +22,11 @@ reports: $(STAMP)
 		echo "gocfdr run $$f"; \
 		$(BIN)/gocfdr run $$f --out reports/paper/$$(basename $$f .yaml) --quiet || exit 1; \
 	done
-	@echo "reports written under reports/paper/"
+	@for f in $(EXAMPLE_SCENARIOS); do \
+		echo "gocfdr run $$f"; \
+		$(BIN)/gocfdr run $$f --out reports/examples/$$(basename $$f .yaml) --quiet || exit 1; \
+	done
+	@echo "reports written under reports/paper/ and reports/examples/"
 
 lint: $(STAMP)
 	$(BIN)/ruff check gocfdr_des tests

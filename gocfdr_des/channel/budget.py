@@ -27,8 +27,12 @@ def noise_power_dbm(
 
 
 def shannon_rate_bps(bandwidth_hz: float, snr_linear: float) -> float:
-    """Shannon capacity ``B log2(1 + SNR)`` in bit/s (paper Sec. III-D, t_com)."""
-    return bandwidth_hz * math.log2(1.0 + snr_linear)
+    """Shannon capacity ``B log2(1 + SNR)`` in bit/s (paper Sec. III-D, t_com).
+
+    Evaluated as ``B log1p(SNR) / ln 2`` so that low-SNR, wide-band links keep their
+    precision (and the rate stays increasing in ``B``).
+    """
+    return bandwidth_hz * math.log1p(snr_linear) / math.log(2.0)
 
 
 def db_to_linear(value_db: float) -> float:
@@ -105,7 +109,7 @@ class LinkBudget:
         gain_db = self.channel_gain_db
         rx_dbm = self.tx_power_dbm + gain_db
         snr_db = rx_dbm - noise_dbm
-        spectral = math.log2(1.0 + db_to_linear(snr_db))
+        spectral = math.log1p(db_to_linear(snr_db)) / math.log(2.0)
         return LinkBudgetPoint(
             bandwidth_hz=bandwidth_hz,
             carrier_hz=self.carrier_hz,
