@@ -47,70 +47,49 @@ class RunResult:
 
 
 def _breakdown_rows(point: Point, run: DetectionRun, model: DetectionModel) -> list[dict]:
-    base = {
+    """Tidy rows of the detecting frame: frame wait, each step, queueing, end to end."""
+    frame = run.detecting_frame
+    analytic_s = {c.step.stage: c.duration_s for c in model.costed_steps(run.scheme)}
+    common = {
         "point": point.index,
         "bandwidth_hz": run.bandwidth_hz,
         "scheme": run.scheme,
         **point.overrides,
     }
-    frame = run.detecting_frame
-    analytic = {c.step.stage: c.duration_s for c in model.costed_steps(run.scheme)}
     counters = {
         "frames_captured": run.frames_captured,
         "frames_dropped": run.frames_dropped,
         "detecting_frame": frame.frame,
     }
-    rows = [
-        {
-            **base,
-            "stage": FRAME_WAIT_STAGE,
-            "location": "camera",
-            "representation": None,
-            "latency_ms": (frame.capture_s - run.fault_time_s) * 1e3,
-            "analytic_ms": 0.0,
-            "payload_bytes": None,
+
+    def row(stage, location, latency_s, analytic, representation=None, payload=None) -> dict:
+        return {
+            **common,
+            "stage": stage,
+            "location": location,
+            "representation": representation,
+            "latency_ms": latency_s * 1e3,
+            "analytic_ms": analytic * 1e3,
+            "payload_bytes": payload,
             **counters,
         }
-    ]
+
+    rows = [row(FRAME_WAIT_STAGE, "camera", frame.capture_s - run.fault_time_s, 0.0)]
     queueing_s = (frame.admitted_s or frame.capture_s) - frame.capture_s
     for record in run.detecting_trace():
         queueing_s += record.start_s - record.request_s
         rows.append(
-            {
-                **base,
-                "stage": record.stage,
-                "location": record.location,
-                "representation": record.representation,
-                "latency_ms": (record.end_s - record.start_s) * 1e3,
-                "analytic_ms": analytic[record.stage] * 1e3,
-                "payload_bytes": record.payload_bytes,
-                **counters,
-            }
+            row(
+                record.stage,
+                record.location,
+                record.end_s - record.start_s,
+                analytic_s[record.stage],
+                record.representation,
+                record.payload_bytes,
+            )
         )
-    rows.append(
-        {
-            **base,
-            "stage": QUEUEING_STAGE,
-            "location": "all",
-            "representation": None,
-            "latency_ms": queueing_s * 1e3,
-            "analytic_ms": 0.0,
-            "payload_bytes": None,
-            **counters,
-        }
-    )
-    rows.append(
-        {
-            **base,
-            "stage": END_TO_END_STAGE,
-            "location": "all",
-            "representation": None,
-            "latency_ms": run.detection_latency_s * 1e3,
-            "analytic_ms": sum(analytic.values()) * 1e3,
-            "payload_bytes": None,
-            **counters,
-        }
-    )
+    rows.append(row(QUEUEING_STAGE, "all", queueing_s, 0.0))
+    rows.append(row(END_TO_END_STAGE, "all", run.detection_latency_s, sum(analytic_s.values())))
     return rows
 
 

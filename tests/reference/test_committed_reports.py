@@ -10,21 +10,9 @@ import pytest
 from gocfdr_des.offload import offloading_thresholds
 from gocfdr_des.scenario import load_scenario
 
-from helpers import PAPER, REPO
+from helpers import PAPER, PAPER_TABLE_II, REPO
 
 REPORTS = REPO / "reports" / "paper"
-
-TABLE_II = {  # (MHz, scheme): (uplink ms, end-to-end ms); None = printed as "<1"
-    (1, "local_task"): (None, 122.8),
-    (1, "local_motion"): (247.18, 637.3),
-    (1, "edge"): (5218.9, 5314.7),
-    (24, "local_task"): (None, 122.5),
-    (24, "local_motion"): (14.65, 404.81),
-    (24, "edge"): (308.98, 404.8),
-    (431, "local_task"): (None, 122.5),
-    (431, "local_motion"): (1.28, 391.44),
-    (431, "edge"): (26.92, 122.74),
-}
 
 
 @pytest.fixture(scope="module")
@@ -32,12 +20,12 @@ def table2_breakdown() -> pd.DataFrame:
     return pd.read_csv(REPORTS / "table2_rgbd" / "breakdown.csv")
 
 
-@pytest.mark.parametrize(("mhz", "scheme"), list(TABLE_II))
+@pytest.mark.parametrize(("mhz", "scheme"), list(PAPER_TABLE_II))
 def test_committed_table2_within_1p5_percent(table2_breakdown, mhz, scheme) -> None:
     rows = table2_breakdown[
         (table2_breakdown["bandwidth_hz"] == mhz * 1e6) & (table2_breakdown["scheme"] == scheme)
     ].set_index("stage")["latency_ms"]
-    uplink, end_to_end = TABLE_II[(mhz, scheme)]
+    uplink, end_to_end = PAPER_TABLE_II[(mhz, scheme)]
     if uplink is None:
         assert rows["uplink"] < 1.0
     else:
@@ -52,8 +40,12 @@ def test_committed_thresholds_match_paper_and_model() -> None:
     for name in ("table2_rgbd", "offload_pointcloud"):
         committed = json.loads((REPORTS / name / "thresholds.json").read_text())
         fresh = offloading_thresholds(load_scenario(PAPER / f"{name}.yaml").spec)
-        assert committed["B1_hz"] == pytest.approx(fresh.b1_hz, rel=1e-9), "stale report: make reports"
-        assert committed["B2_hz"] == pytest.approx(fresh.b2_hz, rel=1e-9), "stale report: make reports"
+        assert committed["B1_hz"] == pytest.approx(fresh.b1_hz, rel=1e-9), (
+            "stale report: make reports"
+        )
+        assert committed["B2_hz"] == pytest.approx(fresh.b2_hz, rel=1e-9), (
+            "stale report: make reports"
+        )
 
 
 def test_pointcloud_report_states_its_payload() -> None:

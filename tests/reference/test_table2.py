@@ -13,18 +13,7 @@ from gocfdr_des.offload import offloading_thresholds
 from gocfdr_des.payload import payloads
 from gocfdr_des.scenario import load_scenario
 
-# Table II: (bandwidth MHz, scheme) -> (uplink ms or None for "<1", end-to-end ms)
-TABLE_II = {
-    (1, "local_task"): (None, 122.8),
-    (1, "local_motion"): (247.18, 637.3),
-    (1, "edge"): (5218.9, 5314.7),
-    (24, "local_task"): (None, 122.5),
-    (24, "local_motion"): (14.65, 404.81),
-    (24, "edge"): (308.98, 404.8),
-    (431, "local_task"): (None, 122.5),
-    (431, "local_motion"): (1.28, 391.44),
-    (431, "edge"): (26.92, 122.74),
-}
+from helpers import PAPER_TABLE_II
 
 
 @pytest.fixture(scope="module")
@@ -32,10 +21,10 @@ def table2(table2_path):
     return load_scenario(table2_path)
 
 
-@pytest.mark.parametrize(("bandwidth_mhz", "scheme"), list(TABLE_II))
+@pytest.mark.parametrize(("bandwidth_mhz", "scheme"), list(PAPER_TABLE_II))
 def test_table2_cells_within_1p5_percent(table2, bandwidth_mhz: int, scheme: str) -> None:
     spec = table2.spec
-    uplink_ms, end_to_end_ms = TABLE_II[(bandwidth_mhz, scheme)]
+    uplink_ms, end_to_end_ms = PAPER_TABLE_II[(bandwidth_mhz, scheme)]
     breakdown = detection_breakdown_s(spec, scheme, bandwidth_mhz * 1e6)
     if uplink_ms is None:
         assert breakdown["uplink"] * 1e3 < 1.0
