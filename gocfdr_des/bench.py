@@ -32,16 +32,16 @@ def _scenario_path() -> Path:
 def bare_simpy_frames(
     stage_costs_s: list[float], airtime_s: float, period_s: float, stop_s: float
 ) -> int:
-    """Bare SimPy: camera + skip admission, 4 stages on one resource, 1 transfer."""
+    """Bare SimPy: camera + skip admission, 4 stages in one hold of a resource, 1 transfer."""
     env = simpy.Environment()
     device = simpy.Resource(env, capacity=1)
     radio = simpy.Resource(env, capacity=1)
     state = {"busy": False, "done": 0}
 
     def frame() -> Generator[simpy.Event, object, None]:
-        for cost in stage_costs_s:
-            with device.request() as grant:
-                yield grant
+        with device.request() as grant:
+            yield grant
+            for cost in stage_costs_s:
                 yield env.timeout(cost)
         with radio.request() as grant:
             yield grant

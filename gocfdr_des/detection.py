@@ -12,7 +12,7 @@ from functools import cached_property
 from gocfdr_des.channel.budget import LinkBudget
 from gocfdr_des.channel.fading import NakagamiPowerGain
 from gocfdr_des.payload import Payloads, payloads
-from gocfdr_des.scenario.schema import LinkConfig, ScenarioSpec
+from gocfdr_des.scenario.schema import LinkConfig, ScenarioSpec, cost_distribution, cost_mean_s
 from gocfdr_des.stages import SCHEMES, Step
 
 
@@ -32,12 +32,14 @@ def link_budget(config: LinkConfig) -> LinkBudget:
 
 @dataclass(frozen=True)
 class CostedStep:
-    """A scheme step with its deterministic duration and (for transfers) payload."""
+    """A scheme step with its mean duration, its cost distribution (compute steps) and, for
+    transfers, its payload. ``duration_s`` of a transfer is its mean-SNR airtime."""
 
     step: Step
     duration_s: float
     payload_bytes: int | None
     representation: str | None
+    cost: object | None = None  # a gocfdr_des.dists distribution for compute steps
 
 
 class DetectionModel:
@@ -56,9 +58,15 @@ class DetectionModel:
         """Name of the uplinked representation (``raw`` resolves to rgbd / point_cloud)."""
         return self.payloads.edge_input if payload_key == "raw" else payload_key
 
+    def _device(self, location: str):
+        return self.spec.hardware.ue if location == "ue" else self.spec.hardware.edge
+
     def stage_cost_s(self, location: str, stage: str) -> float:
-        device = self.spec.hardware.ue if location == "ue" else self.spec.hardware.edge
-        return device.stages_s[stage]
+        """Mean cost of ``stage`` at ``location`` (the profiled value for fixed costs)."""
+        return cost_mean_s(self._device(location).stages_s[stage])
+
+    def stage_distribution(self, location: str, stage: str) -> object:
+        return cost_distribution(self._device(location).stages_s[stage])
 
     def costed_steps(self, scheme: str, bandwidth_hz: float | None = None) -> list[CostedStep]:
         bandwidth_hz = bandwidth_hz or self.bandwidth_hz

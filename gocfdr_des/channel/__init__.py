@@ -1,5 +1,7 @@
 """Radio channel models: path loss, fading, link budget and the SimPy link object."""
 
+from gocfdr_des.channel.bandwidth_profile import BandwidthProfile
+from gocfdr_des.channel.block_fading import BlockFadingGains
 from gocfdr_des.channel.budget import (
     LinkBudget,
     LinkBudgetPoint,
@@ -7,7 +9,6 @@ from gocfdr_des.channel.budget import (
     shannon_rate_bps,
 )
 from gocfdr_des.channel.fading import NakagamiPowerGain
-from gocfdr_des.channel.link import Link
 from gocfdr_des.channel.pathloss import (
     check_model_name,
     free_space_path_loss_db,
@@ -15,12 +16,17 @@ from gocfdr_des.channel.pathloss import (
     path_loss_db,
     shadow_fading_sigma_db,
 )
+from gocfdr_des.channel.shared_link import Radio, SharedLink, TransferRecord
 
 __all__ = [
-    "Link",
+    "BandwidthProfile",
+    "BlockFadingGains",
     "LinkBudget",
     "LinkBudgetPoint",
     "NakagamiPowerGain",
+    "Radio",
+    "SharedLink",
+    "TransferRecord",
     "check_model_name",
     "free_space_path_loss_db",
     "model_names",

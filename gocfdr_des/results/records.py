@@ -17,6 +17,7 @@ class StageRecord(NamedTuple):
     end_s: float
     payload_bytes: float | None
     representation: str | None
+    ue: int = 0
 
 
 class FrameRecord(NamedTuple):
@@ -28,6 +29,7 @@ class FrameRecord(NamedTuple):
     admitted_s: float | None
     done_s: float | None
     dropped: bool
+    ue: int = 0
 
 
 TRACE_COLUMNS = list(StageRecord._fields)

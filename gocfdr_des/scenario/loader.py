@@ -98,12 +98,27 @@ def parse_override(text: str) -> tuple[str, Any]:
     return key.strip(), value
 
 
+def _anchor_files(stages: Any, base_dir: Path) -> Any:
+    """Make the ``file`` of empirical stage costs absolute, relative to where it was written."""
+    if not isinstance(stages, dict):
+        return stages
+    out = {}
+    for stage, cost in stages.items():
+        if isinstance(cost, dict) and isinstance(cost.get("file"), str):
+            cost = {**cost, "file": str((base_dir / cost["file"]).resolve())}
+        out[stage] = cost
+    return out
+
+
 def _resolve_profiles(data: dict[str, Any], base_dir: Path) -> dict[str, Any]:
     """Merge each ``hardware.<device>.profile`` file under that device's inline keys."""
     hardware = data.get("hardware")
     if not isinstance(hardware, dict):
         return data
     for device_key, device in hardware.items():
+        if isinstance(device, dict) and not device.get("profile") and "stages" in device:
+            hardware[device_key] = {**device, "stages": _anchor_files(device["stages"], base_dir)}
+            continue
         if not isinstance(device, dict) or not device.get("profile"):
             continue
         path_str = f"hardware.{device_key}.profile"
@@ -127,7 +142,10 @@ def _resolve_profiles(data: dict[str, Any], base_dir: Path) -> dict[str, Any]:
             ) from None
         merged = {k: v for k, v in loaded.items() if k != "stages"}
         merged.update({k: v for k, v in device.items() if k != "stages"})
-        merged["stages"] = {**loaded.get("stages", {}), **(device.get("stages") or {})}
+        merged["stages"] = {
+            **_anchor_files(loaded.get("stages") or {}, profile_path.parent),
+            **_anchor_files(device.get("stages") or {}, base_dir),
+        }
         merged["profile"] = profile_ref
         merged.setdefault("name", profile.name)
         hardware[device_key] = merged

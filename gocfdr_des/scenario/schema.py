@@ -31,11 +31,56 @@ class StrictModel(BaseModel):
 
 
 class FadingConfig(StrictModel):
-    """Nakagami-m small-scale fading of the power gain (paper Sec. III-D, Table I)."""
+    """Nakagami-m small-scale fading of the power gain (paper Sec. III-D, Table I).
+
+    ``mode: mean`` is the paper's static analysis (the link runs at ``E[g]``); ``mode: block``
+    draws an independent gain per coherence block of ``coherence_time``.
+    """
 
     model: Literal["nakagami"] = "nakagami"
     m: float = Field(1.0, ge=0.5, description="shape parameter (1 = Rayleigh)")
     omega: float = Field(1.0, gt=0, description="scale parameter Omega = E[g]")
+    mode: Literal["mean", "block"] = "mean"
+    coherence_time_s: DurationS = Field(0.01, alias="coherence_time", gt=0)
+
+
+class StepsProfileConfig(StrictModel):
+    times_s: list[DurationS] = Field(alias="times", min_length=1)
+    values_hz: list[FrequencyHz] = Field(alias="values", min_length=1)
+
+    @model_validator(mode="after")
+    def _shape(self) -> StepsProfileConfig:
+        if len(self.times_s) != len(self.values_hz):
+            raise ValueError("times and values need the same length")
+        if self.times_s[0] != 0:
+            raise ValueError(f"the first time must be 0 s, not {self.times_s[0]:g} s")
+        if any(b <= a for a, b in zip(self.times_s, self.times_s[1:], strict=False)):
+            raise ValueError("times must increase")
+        if any(v <= 0 for v in self.values_hz):
+            raise ValueError("values must be > 0 Hz")
+        return self
+
+
+class RandomWalkProfileConfig(StrictModel):
+    """Geometric random walk of the available bandwidth, starting at the link's ``bandwidth``."""
+
+    step_s: DurationS = Field(alias="step", gt=0)
+    sigma_db: float = Field(gt=0, description="std of each step, dB")
+    low_hz: FrequencyHz = Field(alias="low", gt=0)
+    high_hz: FrequencyHz = Field(alias="high", gt=0)
+
+
+class BandwidthProfileConfig(StrictModel):
+    """Time-varying available bandwidth: explicit ``steps`` or a ``random_walk``."""
+
+    steps: StepsProfileConfig | None = None
+    random_walk: RandomWalkProfileConfig | None = None
+
+    @model_validator(mode="after")
+    def _one(self) -> BandwidthProfileConfig:
+        if (self.steps is None) == (self.random_walk is None):
+            raise ValueError("give exactly one of 'steps' or 'random_walk'")
+        return self
 
 
 class LinkConfig(StrictModel):
@@ -52,6 +97,19 @@ class LinkConfig(StrictModel):
         True, description="reject distances/carriers outside the model's stated validity range"
     )
     fading: FadingConfig = FadingConfig()
+    shadowing: bool = Field(
+        False, description="log-normal shadowing per placement with the model's sigma_SF"
+    )
+    rate_mode: Literal["adaptive", "fixed"] = Field(
+        "adaptive", description="adaptive: Shannon rate per block; fixed: outage below target"
+    )
+    target_spectral_efficiency: float | None = Field(
+        None, gt=0, description="fixed-rate target, bit/s/Hz"
+    )
+    access: Literal["ofdma", "tdma"] = Field(
+        "ofdma", description="how concurrent transfers share the band"
+    )
+    bandwidth_profile: BandwidthProfileConfig | None = None
 
     @field_validator("path_loss")
     @classmethod
@@ -63,6 +121,8 @@ class LinkConfig(StrictModel):
         path_loss_db(
             self.path_loss, self.distance_m, self.carrier_hz, check_validity=self.check_validity
         )
+        if self.rate_mode == "fixed" and self.target_spectral_efficiency is None:
+            raise ValueError("rate_mode 'fixed' needs target_spectral_efficiency (bit/s/Hz)")
         return self
 
 
@@ -80,6 +140,72 @@ class CameraConfig(StrictModel):
     rgb_bytes_per_px: int = Field(3, alias="rgb_bytes_per_pixel", ge=0)
     depth_bytes_per_px: int = Field(2, alias="depth_bytes_per_pixel", ge=0)
     first_capture_s: DurationS = Field(0.0, alias="first_capture", ge=0)
+    random_phase: bool = Field(
+        False, description="draw each UE's first capture uniformly in one frame period"
+    )
+    jitter_s: DurationS = Field(
+        0.0, alias="jitter", ge=0, description="std of a capture's delay after its tick"
+    )
+    trigger: Literal["periodic", "fault"] = Field(
+        "periodic",
+        description="periodic frames, or one frame at each fault (ideal event-triggered camera)",
+    )
+
+
+class StageCostConfig(StrictModel):
+    """A stage cost distribution; a bare quantity (``30.81 ms``) is a fixed cost."""
+
+    dist: Literal["fixed", "truncated_normal", "lognormal", "empirical"]
+    value_s: DurationS | None = Field(None, alias="value", ge=0)
+    mean_s: DurationS | None = Field(None, alias="mean", ge=0)
+    std_s: DurationS | None = Field(None, alias="std", gt=0)
+    low_s: DurationS = Field(0.0, alias="low", ge=0)
+    high_s: DurationS | None = Field(None, alias="high", gt=0)
+    file: str | None = Field(None, description="measured samples, one per line (empirical)")
+
+    @model_validator(mode="after")
+    def _parameters(self) -> StageCostConfig:
+        need = {
+            "fixed": ["value_s"],
+            "truncated_normal": ["mean_s", "std_s"],
+            "lognormal": ["mean_s", "std_s"],
+            "empirical": ["file"],
+        }[self.dist]
+        missing = [n.removesuffix("_s") for n in need if getattr(self, n) is None]
+        if missing:
+            raise ValueError(f"dist {self.dist!r} needs {missing}")
+        return self
+
+    def to_distribution(self) -> object:
+        from gocfdr_des import dists
+
+        if self.dist == "fixed":
+            return dists.Fixed(self.value_s)
+        if self.dist == "truncated_normal":
+            return dists.TruncatedNormal(
+                self.mean_s, self.std_s, self.low_s, self.high_s or float("inf")
+            )
+        if self.dist == "lognormal":
+            return dists.LogNormal(self.mean_s, self.std_s)
+        return dists.Empirical.from_file(self.file)
+
+    @property
+    def mean(self) -> float:
+        return float(self.to_distribution().mean)
+
+
+StageCost = DurationS | StageCostConfig
+
+
+def cost_distribution(cost: float | StageCostConfig) -> object:
+    """The distribution object of a stage cost (a float is a fixed cost)."""
+    from gocfdr_des import dists
+
+    return dists.Fixed(cost) if isinstance(cost, float | int) else cost.to_distribution()
+
+
+def cost_mean_s(cost: float | StageCostConfig) -> float:
+    return float(cost) if isinstance(cost, float | int) else cost.mean
 
 
 class DeviceConfig(StrictModel):
@@ -90,12 +216,13 @@ class DeviceConfig(StrictModel):
     description: str = ""
     source: str = ""
     servers: int = Field(1, ge=1, description="parallel jobs (e.g. GPUs) the device can run")
-    stages_s: dict[str, DurationS] = Field(default_factory=dict, alias="stages")
+    stages_s: dict[str, StageCost] = Field(default_factory=dict, alias="stages")
 
     @field_validator("stages_s")
     @classmethod
-    def _known_stages(cls, stages: dict[str, float]) -> dict[str, float]:
-        for stage, cost_s in stages.items():
+    def _known_stages(cls, stages: dict[str, object]) -> dict[str, object]:
+        for stage, cost in stages.items():
+            cost_s = cost_mean_s(cost)
             if stage not in STAGE_LABELS:
                 hint = difflib.get_close_matches(stage, list(STAGE_LABELS), n=1)
                 tip = f"; did you mean '{hint[0]}'?" if hint else ""
@@ -168,6 +295,87 @@ class SimulationConfig(StrictModel):
     horizon_s: DurationS = Field(600.0, alias="horizon", gt=0)
 
 
+class FaultsConfig(StrictModel):
+    """Per-UE fault arrivals: one fault at ``simulation.fault_time``, Poisson, or a schedule."""
+
+    process: Literal["single", "poisson", "schedule"] = "single"
+    rate_hz: FrequencyHz | None = Field(None, alias="rate", gt=0)
+    times_s: list[DurationS] | None = Field(None, alias="times")
+    motion_fraction: float = Field(
+        0.0, ge=0, le=1, description="probability that a fault is motion-level (else task-level)"
+    )
+
+    @model_validator(mode="after")
+    def _parameters(self) -> FaultsConfig:
+        if self.process == "poisson" and self.rate_hz is None:
+            raise ValueError("process 'poisson' needs a rate (e.g. '0.5 Hz')")
+        if self.process == "schedule" and not self.times_s:
+            raise ValueError("process 'schedule' needs times")
+        return self
+
+
+class PlacementConfig(StrictModel):
+    """UEs placed uniformly at random in a rectangular hall, the edge AP at ``edge_at``."""
+
+    hall_m: tuple[LengthM, LengthM] = Field(alias="hall")
+    edge_at_m: tuple[LengthM, LengthM] | None = Field(None, alias="edge_at")
+    height_difference_m: LengthM = Field(0.0, alias="height_difference", ge=0)
+    min_distance_m: LengthM = Field(1.0, alias="min_distance", gt=0)
+
+
+class CellConfig(StrictModel):
+    """A factory cell: N UEs sharing the uplink and the edge server (issue: cells)."""
+
+    ues: int = Field(1, ge=1)
+    distances_m: list[LengthM] | None = Field(None, alias="distances")
+    placement: PlacementConfig | None = None
+    faults: FaultsConfig = FaultsConfig()
+    edge_queue: Literal["fifo", "priority"] = Field(
+        "fifo", description="edge GPU queue: FIFO, or motion-level faults first"
+    )
+    duration_s: DurationS = Field(
+        60.0, alias="duration", gt=0, description="fault arrivals are generated over this time"
+    )
+
+    @model_validator(mode="after")
+    def _placement(self) -> CellConfig:
+        if self.distances_m is not None and self.placement is not None:
+            raise ValueError("give distances or placement, not both")
+        if self.distances_m is not None and len(self.distances_m) != self.ues:
+            raise ValueError(f"{len(self.distances_m)} distances for {self.ues} UEs")
+        if self.distances_m is not None and any(d <= 0 for d in self.distances_m):
+            raise ValueError("distances must be > 0 m")
+        return self
+
+
+class ReplicationsConfig(StrictModel):
+    """Independent replications: a fixed count, or until the mean is precise enough."""
+
+    count: int = Field(1, ge=1)
+    target_rel_half_width: float | None = Field(None, gt=0, description="of the 95 % CI")
+    target_abs_half_width_s: DurationS | None = Field(None, alias="target_abs_half_width", gt=0)
+    min_count: int = Field(10, ge=2)
+    max_count: int = Field(1000, ge=2)
+    batch: int = Field(10, ge=1)
+
+    @property
+    def precision_driven(self) -> bool:
+        return self.target_rel_half_width is not None or self.target_abs_half_width_s is not None
+
+
+class StatisticsConfig(StrictModel):
+    deadline_s: DurationS = Field(0.2, alias="deadline", gt=0)
+    quantiles: list[float] = Field(default_factory=lambda: [0.5, 0.9, 0.95, 0.99])
+    confidence: float = Field(0.95, gt=0, lt=1)
+
+    @field_validator("quantiles")
+    @classmethod
+    def _in_unit_interval(cls, values: list[float]) -> list[float]:
+        if any(not 0 < q < 1 for q in values):
+            raise ValueError(f"quantiles {values} must lie in (0, 1)")
+        return values
+
+
 class ThresholdsConfig(StrictModel):
     """B1/B2 root finding (Sec. IV-C) over a bracketing bandwidth range."""
 
@@ -211,6 +419,9 @@ class ScenarioSpec(StrictModel):
     representations: RepresentationsConfig
     schemes: list[SchemeId] = Field(default_factory=lambda: list(SCHEME_IDS), min_length=1)
     simulation: SimulationConfig = SimulationConfig()
+    cell: CellConfig = CellConfig()
+    replications: ReplicationsConfig = ReplicationsConfig()
+    statistics: StatisticsConfig = StatisticsConfig()
     thresholds: ThresholdsConfig = ThresholdsConfig()
     report: ReportConfig = ReportConfig()
     sweep: SweepConfig = SweepConfig()

@@ -1,5 +1,5 @@
-"""The discrete-event side: SimPy processes and the engine that wires a point."""
+"""The discrete-event side: SimPy processes (UE pipelines, shared link) and the engine."""
 
-from gocfdr_des.sim.engine import DetectionRun, simulate_detection, simulate_throughput
+from gocfdr_des.sim.engine import DetectionRun, run_cell, simulate_detection, simulate_throughput
 
-__all__ = ["DetectionRun", "simulate_detection", "simulate_throughput"]
+__all__ = ["DetectionRun", "run_cell", "simulate_detection", "simulate_throughput"]

@@ -1,22 +1,50 @@
-"""Build a SimPy environment for one scenario point and scheme, run it, return records."""
+"""Run one replication of one scheme and turn its state into flat records."""
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 
-import simpy
-
-from gocfdr_des.channel.link import Link
-from gocfdr_des.detection import DetectionModel
 from gocfdr_des.errors import ScenarioError
 from gocfdr_des.results.records import FrameRecord, StageRecord
 from gocfdr_des.scenario.schema import ScenarioSpec
-from gocfdr_des.sim.pipeline import DetectionPipeline
+from gocfdr_des.sim.cell import CellRun, build_cell
+from gocfdr_des.sim.frames import Fault, Frame
+from gocfdr_des.sim.ue import UEPipeline
+
+
+def frame_record(frame: Frame) -> FrameRecord:
+    return FrameRecord(
+        frame.index,
+        frame.capture_s,
+        frame.shows_fault,
+        frame.admitted_s,
+        frame.done_s,
+        frame.dropped,
+        frame.ue,
+    )
+
+
+def stage_records(frame: Frame) -> list[StageRecord]:
+    return [
+        StageRecord(
+            frame.index,
+            t.stage,
+            t.location,
+            t.resource,
+            t.request_s,
+            t.start_s,
+            t.end_s,
+            t.payload_bytes,
+            t.representation,
+            frame.ue,
+        )
+        for t in frame.steps
+    ]
 
 
 @dataclass(frozen=True)
 class DetectionRun:
-    """What one simulated point/scheme produced."""
+    """One fault's detection at one UE (the single-fault view of a cell run)."""
 
     scheme: str
     bandwidth_hz: float
@@ -37,61 +65,58 @@ class DetectionRun:
         return [r for r in self.trace if r.frame == self.detecting_frame.frame]
 
 
-def build_pipeline(
-    spec: ScenarioSpec, scheme: str, env: simpy.Environment, *, record_trace: bool = True
-) -> DetectionPipeline:
-    model = DetectionModel(spec)
-    uplink = Link(env, model.uplink, model.bandwidth_hz, name="uplink")
-    sim = spec.simulation
-    return DetectionPipeline(
-        env,
-        model.costed_steps(scheme),
-        uplink,
-        fps_hz=spec.camera.fps_hz,
-        first_capture_s=spec.camera.first_capture_s,
-        fault_time_s=sim.fault_time_s,
-        edge_servers=spec.hardware.edge.servers,
-        ue_servers=spec.hardware.ue.servers,
-        frame_policy=sim.frame_policy,
-        queue_capacity=sim.queue_capacity,
-        max_in_flight=sim.max_in_flight,
-        record_trace=record_trace,
+def run_cell(spec: ScenarioSpec, scheme: str, replication: int = 0, **options) -> CellRun:
+    """Build and run one replication; unfinished detections are left for the caller."""
+    cell = build_cell(spec, scheme, replication, **options)
+    cell.run()
+    return cell
+
+
+def _horizon_error(spec: ScenarioSpec, scheme: str, undetected: list[Fault]) -> ScenarioError:
+    bandwidth = spec.channel.uplink.bandwidth_hz
+    return ScenarioError(
+        f"scheme {scheme!r} at {bandwidth:g} Hz left {len(undetected)} fault(s) undetected "
+        f"within the horizon ({spec.simulation.horizon_s:g} s after the last fault); raise it "
+        "or check the stage costs",
+        path="simulation.horizon",
     )
 
 
-def simulate_detection(spec: ScenarioSpec, scheme: str) -> DetectionRun:
-    """Run until the first frame that shows the fault has been fully processed."""
-    env = simpy.Environment()
-    pipeline = build_pipeline(spec, scheme, env)
-    sim = spec.simulation
-    deadline_s = sim.fault_time_s + sim.horizon_s
-    env.process(pipeline.camera(stop_s=deadline_s))
-    env.run(until=simpy.AnyOf(env, [pipeline.detected, env.timeout(deadline_s)]))
-    frame = pipeline.detecting_frame
-    if frame is None:
-        bandwidth = spec.channel.uplink.bandwidth_hz
-        raise ScenarioError(
-            f"scheme {scheme!r} at {bandwidth:g} Hz detected no fault within the horizon "
-            f"({sim.horizon_s:g} s after the fault); raise it or check the stage costs",
-            path="simulation.horizon",
-        )
+def simulate_detection(spec: ScenarioSpec, scheme: str, replication: int = 0) -> DetectionRun:
+    """The first fault of UE 0, with UE 0's full frame trace (the paper's single-link view)."""
+    cell = run_cell(spec, scheme, replication)
+    if not cell.faults:
+        raise ScenarioError("the scenario generates no fault to detect", path="cell.faults")
+    pipeline: UEPipeline = cell.ues[0]
+    fault = pipeline.faults[0] if pipeline.faults else cell.faults[0]
+    if fault.frame is None:
+        raise _horizon_error(spec, scheme, cell.undetected)
+    records: list[StageRecord] = []
+    for frame in pipeline.frames:
+        records.extend(stage_records(frame))
     return DetectionRun(
         scheme=scheme,
         bandwidth_hz=spec.channel.uplink.bandwidth_hz,
-        fault_time_s=sim.fault_time_s,
-        detecting_frame=frame.record(),
-        trace=tuple(pipeline.trace),
-        frames=tuple(f.record() for f in pipeline.frames),
+        fault_time_s=fault.time_s,
+        detecting_frame=frame_record(fault.frame),
+        trace=tuple(records),
+        frames=tuple(frame_record(f) for f in pipeline.frames),
         frames_captured=pipeline.captured,
         frames_dropped=pipeline.dropped,
         frames_processed=pipeline.processed,
     )
 
 
-def simulate_throughput(spec: ScenarioSpec, scheme: str, duration_s: float) -> DetectionPipeline:
-    """Run the pipeline for ``duration_s`` of simulated time without recording (benchmarks)."""
-    env = simpy.Environment()
-    pipeline = build_pipeline(spec, scheme, env, record_trace=False)
-    env.process(pipeline.camera(stop_s=duration_s))
-    env.run(until=duration_s)
-    return pipeline
+def simulate_throughput(spec: ScenarioSpec, scheme: str, duration_s: float) -> UEPipeline:
+    """Run UE 0 for ``duration_s`` with every frame on the fault path, without records."""
+    cell = build_cell(
+        spec,
+        scheme,
+        0,
+        record_frames=False,
+        faults_enabled=False,
+        camera_stop_s=duration_s,
+        every_frame_faulty=True,
+    )
+    cell.env.run(until=duration_s)
+    return cell.ues[0]

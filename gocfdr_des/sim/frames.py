@@ -1,0 +1,48 @@
+"""Mutable per-run state objects of the DES: faults, frames, step timings."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+
+@dataclass
+class Fault:
+    """A fault at one UE; ``frame`` is the frame whose completion detected it."""
+
+    ue: int
+    index: int
+    time_s: float
+    level: str  # "task" or "motion"
+    frame: Frame | None = None
+
+
+@dataclass
+class StepTiming:
+    stage: str
+    location: str
+    resource: str
+    request_s: float
+    start_s: float
+    end_s: float
+    payload_bytes: float | None
+    representation: str | None
+
+
+@dataclass
+class Frame:
+    ue: int
+    index: int
+    capture_s: float
+    faults: list[Fault]
+    admitted_s: float | None = None
+    done_s: float | None = None
+    dropped: bool = False
+    steps: list[StepTiming] = field(default_factory=list)
+
+    @property
+    def shows_fault(self) -> bool:
+        return bool(self.faults)
+
+    @property
+    def shows_motion_fault(self) -> bool:
+        return any(f.level == "motion" for f in self.faults)

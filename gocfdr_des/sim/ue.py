@@ -1,0 +1,231 @@
+"""One UE's detection pipeline as SimPy processes: camera, frame admission, steps.
+
+The camera captures periodically (tick ``k / fps`` plus phase and jitter) or, with
+``trigger: fault``, once at each fault. Admission keeps at most ``max_in_flight`` frames in
+the pipeline; the frame policy handles further captures (``skip`` drops them, ``latest``
+keeps only the newest waiting capture, ``queue`` holds up to ``queue_capacity`` FIFO).
+Consecutive compute steps at one location run in one hold of that device (a frame's edge
+stages occupy one GPU); transfers go through the cell's shared link, which owns them.
+"""
+
+from __future__ import annotations
+
+from collections import deque
+from collections.abc import Callable, Generator
+from dataclasses import dataclass
+
+import numpy as np
+import simpy
+
+from gocfdr_des.channel.shared_link import Radio, SharedLink
+from gocfdr_des.detection import CostedStep
+from gocfdr_des.dists import Fixed
+from gocfdr_des.sim.frames import Fault, Frame, StepTiming
+
+
+@dataclass(frozen=True)
+class CameraTiming:
+    period_s: float
+    first_capture_s: float
+    jitter_s: float = 0.0
+    trigger: str = "periodic"
+
+
+@dataclass(frozen=True)
+class Admission:
+    frame_policy: str = "skip"
+    queue_capacity: int = 1
+    max_in_flight: int = 1
+
+
+def _group_steps(steps: list[CostedStep]) -> list[list[CostedStep]]:
+    """Consecutive compute steps at the same location form one group; transfers stand alone."""
+    groups: list[list[CostedStep]] = []
+    for step in steps:
+        prev = groups[-1][-1].step if groups else None
+        if (
+            prev is not None
+            and not step.step.is_transfer
+            and not prev.is_transfer
+            and prev.location == step.step.location
+        ):
+            groups[-1].append(step)
+        else:
+            groups.append([step])
+    return groups
+
+
+class UEPipeline:
+    """Camera, UE device and the per-frame steps of one UE."""
+
+    def __init__(
+        self,
+        env: simpy.Environment,
+        ue: int,
+        steps: list[CostedStep],
+        *,
+        link: SharedLink,
+        radio: Radio,
+        edge: simpy.PriorityResource,
+        camera: CameraTiming,
+        admission: Admission,
+        faults: list[Fault],
+        cost_rng: np.random.Generator,
+        camera_rng: np.random.Generator,
+        ue_servers: int = 1,
+        edge_priority: bool = False,
+        record_frames: bool = True,
+        on_detect: Callable[[Fault], None] | None = None,
+        every_frame_faulty: bool = False,
+    ):
+        self.env = env
+        self.ue = ue
+        self.groups = _group_steps(steps)
+        self.link = link
+        self.radio = radio
+        self.devices: dict[str, simpy.Resource] = {
+            "ue": simpy.Resource(env, capacity=ue_servers),
+            "edge": edge,
+        }
+        self.camera = camera
+        self.admission = admission
+        self.pending: list[Fault] = sorted(faults, key=lambda f: f.time_s)
+        self.faults = list(self.pending)
+        self.cost_rng = cost_rng
+        self.camera_rng = camera_rng
+        self.edge_priority = edge_priority
+        self.record_frames = record_frames
+        self.on_detect = on_detect
+        self.every_frame_faulty = every_frame_faulty
+        self.frames: list[Frame] = []
+        self.waiting: deque[Frame] = deque()
+        self.in_flight = 0
+        self.captured = 0
+        self.dropped = 0
+        self.processed = 0
+
+    # -- camera -----------------------------------------------------------------------
+    def _capture_times(self, stop_s: float) -> Generator[float, None, None]:
+        if self.camera.trigger == "fault":
+            for fault in self.faults:
+                if fault.time_s <= stop_s:
+                    yield fault.time_s
+            return
+        index = 0
+        while True:
+            tick = self.camera.first_capture_s + index * self.camera.period_s
+            if tick > stop_s:
+                return
+            if self.camera.jitter_s > 0:
+                tick += abs(self.camera_rng.normal(0.0, self.camera.jitter_s))
+            yield tick
+            index += 1
+
+    def run_camera(self, stop_s: float) -> Generator[simpy.Event, object, None]:
+        env = self.env
+        for index, capture_s in enumerate(self._capture_times(stop_s)):
+            if capture_s > env.now:
+                yield env.timeout(capture_s - env.now)
+            shown = [f for f in self.pending if f.time_s <= capture_s]
+            frame = Frame(self.ue, index, env.now, shown)
+            self.captured += 1
+            if self.record_frames:
+                self.frames.append(frame)
+            self._admit(frame)
+
+    # -- admission ----------------------------------------------------------------------
+    def _admit(self, frame: Frame) -> None:
+        policy = self.admission.frame_policy
+        if self.in_flight < self.admission.max_in_flight:
+            self._start(frame)
+        elif policy == "skip":
+            self._drop(frame)
+        elif policy == "latest":
+            while self.waiting:
+                self._drop(self.waiting.popleft())
+            self.waiting.append(frame)
+        elif len(self.waiting) < self.admission.queue_capacity:
+            self.waiting.append(frame)
+        else:
+            self._drop(frame)
+
+    def _drop(self, frame: Frame) -> None:
+        frame.dropped = True
+        self.dropped += 1
+
+    def _start(self, frame: Frame) -> None:
+        self.in_flight += 1
+        frame.admitted_s = self.env.now
+        self.env.process(self._process(frame))
+
+    # -- one frame ------------------------------------------------------------------------
+    def _cost_s(self, costed: CostedStep) -> float:
+        cost = costed.cost
+        if cost is None or isinstance(cost, Fixed):
+            return costed.duration_s
+        return float(cost.sample(self.cost_rng))
+
+    def _process(self, frame: Frame) -> Generator[simpy.Event, object, None]:
+        env = self.env
+        shows_fault = frame.shows_fault or self.every_frame_faulty
+        for group in self.groups:
+            steps = [c for c in group if shows_fault or c.step.when == "always"]
+            if not steps:
+                continue
+            first = steps[0].step
+            if first.is_transfer:
+                costed = steps[0]
+                record = yield from self.link.transfer(self.radio, costed.payload_bytes or 0)
+                frame.steps.append(
+                    StepTiming(
+                        first.stage,
+                        "uplink",
+                        self.link.name,
+                        record.request_s,
+                        record.start_s,
+                        record.end_s,
+                        costed.payload_bytes,
+                        costed.representation,
+                    )
+                )
+                continue
+            device = self.devices[first.location]
+            request_s = env.now
+            if first.location == "edge":
+                priority = 0 if (self.edge_priority and frame.shows_motion_fault) else 1
+                grant = device.request(priority=priority)
+            else:
+                grant = device.request()
+            with grant:
+                yield grant
+                for costed in steps:
+                    start_s = env.now
+                    yield env.timeout(self._cost_s(costed))
+                    frame.steps.append(
+                        StepTiming(
+                            costed.step.stage,
+                            first.location,
+                            first.location,
+                            request_s,
+                            start_s,
+                            env.now,
+                            None,
+                            None,
+                        )
+                    )
+                    request_s = env.now
+        frame.done_s = env.now
+        self.processed += 1
+        self.in_flight -= 1
+        if frame.faults:
+            self._detect(frame)
+        if self.waiting:
+            self._start(self.waiting.popleft())
+
+    def _detect(self, frame: Frame) -> None:
+        for fault in frame.faults:
+            if fault.frame is None:
+                fault.frame = frame
+                if self.on_detect is not None:
+                    self.on_detect(fault)
+        self.pending = [f for f in self.pending if f.frame is None]
