@@ -1,0 +1,241 @@
+"""Run independent sweep-point tasks serially, on a local process pool, or on Dask.
+
+The machinery is generic: a :class:`Task` carries an opaque, picklable payload and
+``fn(payload)`` returns one :class:`pandas.DataFrame`. Each finished point is written to a
+:class:`~gocfdr_des.results.point_store.PointStore` as soon as it completes, so a killed
+sweep resumes where it stopped, and results come back in task order whatever the executor.
+"""
+
+from __future__ import annotations
+
+import difflib
+import multiprocessing
+import os
+from collections.abc import Callable, Iterable, Iterator, Sequence
+from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
+from contextlib import closing
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
+
+import pandas as pd
+from tqdm import tqdm
+
+from gocfdr_des.errors import ScenarioError
+from gocfdr_des.results.point_store import PointStore, validate_key
+
+if TYPE_CHECKING:
+    from types import ModuleType
+
+    from distributed import Client
+
+EXECUTORS = ("serial", "processes", "dask")
+CLUSTER_HINT = "pip install 'gocfdr-des[cluster]'"
+
+PointFn = Callable[[Any], pd.DataFrame]
+Completed = Iterator[tuple[int, pd.DataFrame]]
+
+
+@dataclass(frozen=True)
+class Task:
+    """One sweep point: its position in the sweep, its store key and its picklable payload."""
+
+    index: int
+    key: str
+    payload: Any
+
+
+def default_workers() -> int:
+    """Worker processes used when none are asked for: one per CPU."""
+    return os.cpu_count() or 1
+
+
+def _check_executor(executor: str) -> None:
+    if executor in EXECUTORS:
+        return
+    close = difflib.get_close_matches(str(executor), EXECUTORS, n=1)
+    hint = f" (did you mean {close[0]!r}?)" if close else ""
+    raise ScenarioError(
+        f"unknown executor {executor!r}; expected one of {', '.join(EXECUTORS)}{hint}",
+        path="executor",
+    )
+
+
+def _check_options(
+    executor: str,
+    workers: int | None,
+    dask_address: str | None,
+    dask_client: Client | None,
+    resume: bool,
+    store: PointStore | None,
+) -> None:
+    _check_executor(executor)
+    if workers is not None and (
+        not isinstance(workers, int) or isinstance(workers, bool) or workers < 1
+    ):
+        raise ScenarioError(f"workers must be a positive integer, got {workers!r}", path="workers")
+    if executor != "dask" and (dask_address is not None or dask_client is not None):
+        raise ScenarioError(
+            f"a Dask scheduler address or client is only used with executor 'dask', "
+            f"not {executor!r}",
+            path="executor",
+        )
+    if dask_address is not None and dask_client is not None:
+        raise ScenarioError("give a Dask scheduler address or a client, not both", path="dask")
+    if resume and store is None:
+        raise ScenarioError("resume needs a results store to read finished points from")
+
+
+def _check_keys(tasks: Sequence[Task]) -> None:
+    seen: set[str] = set()
+    for task in tasks:
+        validate_key(task.key)
+        if task.key in seen:
+            raise ScenarioError(
+                f"point key {task.key!r} is used by more than one task; keys must be unique",
+                path="key",
+            )
+        seen.add(task.key)
+
+
+def _import_distributed() -> ModuleType:
+    try:
+        import distributed
+    except ImportError as exc:
+        raise ScenarioError(
+            f"the 'dask' executor needs dask.distributed, which is not installed: {CLUSTER_HINT}",
+            path="executor",
+        ) from exc
+    return distributed
+
+
+def _mp_context() -> multiprocessing.context.BaseContext:
+    """A start method that is safe with threads in the parent (never plain ``fork``)."""
+    methods = multiprocessing.get_all_start_methods()
+    return multiprocessing.get_context("forkserver" if "forkserver" in methods else "spawn")
+
+
+def _run_serial(pending: Sequence[tuple[int, Task]], fn: PointFn) -> Completed:
+    for position, task in pending:
+        yield position, fn(task.payload)
+
+
+def _run_processes(
+    pending: Sequence[tuple[int, Task]], fn: PointFn, workers: int | None
+) -> Completed:
+    max_workers = min(workers or default_workers(), len(pending))
+    pool = ProcessPoolExecutor(max_workers=max_workers, mp_context=_mp_context())
+    try:
+        futures: dict[Future[pd.DataFrame], int] = {
+            pool.submit(fn, task.payload): position for position, task in pending
+        }
+        not_done = set(futures)
+        while not_done:
+            done, not_done = wait(not_done, return_when=FIRST_COMPLETED)
+            for future in done:
+                yield futures[future], future.result()
+    finally:
+        # Reached on success, on an error from fn or the store, and on generator close.
+        pool.shutdown(wait=True, cancel_futures=True)
+
+
+def _run_dask(
+    pending: Sequence[tuple[int, Task]],
+    fn: PointFn,
+    address: str | None,
+    client: Client | None,
+) -> Completed:
+    distributed = _import_distributed()
+    own_client = client is None
+    if client is None:
+        try:
+            client = distributed.Client(address, set_as_default=False)
+        except (OSError, ValueError) as exc:
+            where = f"at {address!r}" if address else "(local cluster)"
+            raise ScenarioError(
+                f"cannot connect to the Dask scheduler {where}: {exc}", path="dask"
+            ) from exc
+    futures = {client.submit(fn, task.payload, pure=False): position for position, task in pending}
+    try:
+        for future in distributed.as_completed(list(futures), loop=client.loop):
+            yield futures[future], future.result()
+    finally:
+        unfinished = [future for future in futures if not future.done()]
+        if unfinished:
+            client.cancel(unfinished)
+        if own_client:
+            client.close()
+
+
+def run_tasks(
+    tasks: Iterable[Task],
+    fn: PointFn,
+    *,
+    store: PointStore | None = None,
+    executor: str = "processes",
+    workers: int | None = None,
+    dask_address: str | None = None,
+    dask_client: Client | None = None,
+    resume: bool = False,
+    progress: bool = True,
+    desc: str = "sweep",
+) -> list[pd.DataFrame]:
+    """Run ``fn(task.payload)`` for every task and return the frames in task order.
+
+    ``executor`` is ``"serial"`` (in this process), ``"processes"`` (a local pool of
+    ``workers`` processes, default one per CPU, started with forkserver or spawn so ``fn``
+    must be an importable top-level function) or ``"dask"`` (``dask_client``, or a client
+    connected to ``dask_address``; no address starts a local Dask cluster). With a
+    ``store``, each point is written as soon as it completes, before the next result is
+    awaited; with ``resume`` too, points already in the store are read back instead of run.
+    If ``fn`` raises, pending tasks are cancelled and the error propagates; points finished
+    before it stay stored. Raises :class:`ScenarioError` for bad options or keys.
+    """
+    task_list = list(tasks)
+    _check_options(executor, workers, dask_address, dask_client, resume, store)
+    _check_keys(task_list)
+    if executor == "dask":
+        _import_distributed()
+
+    results: dict[int, pd.DataFrame] = {}
+    pending: list[tuple[int, Task]] = []
+    for position, task in enumerate(task_list):
+        if resume and store is not None and store.has(task.key):
+            results[position] = store.read(task.key)
+        else:
+            pending.append((position, task))
+
+    bar = tqdm(
+        total=len(task_list),
+        initial=len(results),
+        desc=desc,
+        unit="point",
+        disable=not progress,
+        dynamic_ncols=True,
+    )
+    with bar:
+        if pending:
+            with closing(
+                _completed(pending, fn, executor, workers, dask_address, dask_client)
+            ) as it:
+                for position, frame in it:
+                    if store is not None:
+                        store.write(task_list[position].key, frame)
+                    results[position] = frame
+                    bar.update(1)
+    return [results[position] for position in range(len(task_list))]
+
+
+def _completed(
+    pending: Sequence[tuple[int, Task]],
+    fn: PointFn,
+    executor: str,
+    workers: int | None,
+    dask_address: str | None,
+    dask_client: Client | None,
+) -> Completed:
+    """(position, frame) pairs of the pending tasks, in completion order."""
+    if executor == "serial":
+        return _run_serial(pending, fn)
+    if executor == "processes":
+        return _run_processes(pending, fn, workers)
+    return _run_dask(pending, fn, dask_address, dask_client)
