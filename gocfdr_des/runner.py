@@ -1,7 +1,7 @@
-"""Run a loaded scenario: every sweep point x scheme through the DES, plus thresholds.
+"""Run a loaded scenario: every sweep point (all schemes, all replications) through the DES,
+on the chosen executor, into a Parquet point store; then tables, thresholds and reports.
 
-Writes the tidy results of :mod:`gocfdr_des.results.store` and then the reports, which are
-built from those saved files only.
+Reports are built from the saved files only (:mod:`gocfdr_des.reporting`).
 """
 
 from __future__ import annotations
@@ -18,25 +18,29 @@ from typing import Any
 
 import numpy as np
 import pandas as pd
-from tqdm import tqdm
 
 from gocfdr_des import __version__
 from gocfdr_des.analytic import latency_curve_s
 from gocfdr_des.detection import DetectionModel
 from gocfdr_des.offload import OffloadPolicy, offloading_thresholds
-from gocfdr_des.results import store
-from gocfdr_des.results.records import FRAME_COLUMNS, TRACE_COLUMNS
+from gocfdr_des.results import aggregate, store
+from gocfdr_des.results.point_store import PointStore
+from gocfdr_des.rng import stream
 from gocfdr_des.scenario.loader import Point, Scenario, load_scenario
 from gocfdr_des.scenario.reference import load_reference
-from gocfdr_des.sim.engine import DetectionRun, simulate_detection
-from gocfdr_des.stages import END_TO_END_STAGE, FRAME_WAIT_STAGE, QUEUEING_STAGE
+from gocfdr_des.sweep.executors import Task, run_tasks
+from gocfdr_des.sweep.point import PointPayload, simulate_point
 
 BANDWIDTH_KEY = "channel.uplink.bandwidth"
+SAMPLES_PARQUET = "samples.parquet"
 
 
 @dataclass
 class RunResult:
     breakdown: pd.DataFrame
+    summary: pd.DataFrame
+    per_ue: pd.DataFrame
+    samples: pd.DataFrame
     trace: pd.DataFrame
     frames: pd.DataFrame
     curves: pd.DataFrame
@@ -44,53 +48,6 @@ class RunResult:
     thresholds: dict[str, Any]
     out_dir: Path | None = None
     extra: dict[str, Any] = field(default_factory=dict)
-
-
-def _breakdown_rows(point: Point, run: DetectionRun, model: DetectionModel) -> list[dict]:
-    """Tidy rows of the detecting frame: frame wait, each step, queueing, end to end."""
-    frame = run.detecting_frame
-    analytic_s = {c.step.stage: c.duration_s for c in model.costed_steps(run.scheme)}
-    common = {
-        "point": point.index,
-        "bandwidth_hz": run.bandwidth_hz,
-        "scheme": run.scheme,
-        **point.overrides,
-    }
-    counters = {
-        "frames_captured": run.frames_captured,
-        "frames_dropped": run.frames_dropped,
-        "detecting_frame": frame.frame,
-    }
-
-    def row(stage, location, latency_s, analytic, representation=None, payload=None) -> dict:
-        return {
-            **common,
-            "stage": stage,
-            "location": location,
-            "representation": representation,
-            "latency_ms": latency_s * 1e3,
-            "analytic_ms": analytic * 1e3,
-            "payload_bytes": payload,
-            **counters,
-        }
-
-    rows = [row(FRAME_WAIT_STAGE, "camera", frame.capture_s - run.fault_time_s, 0.0)]
-    queueing_s = (frame.admitted_s or frame.capture_s) - frame.capture_s
-    for record in run.detecting_trace():
-        queueing_s += record.start_s - record.request_s
-        rows.append(
-            row(
-                record.stage,
-                record.location,
-                record.end_s - record.start_s,
-                analytic_s[record.stage],
-                record.representation,
-                record.payload_bytes,
-            )
-        )
-    rows.append(row(QUEUEING_STAGE, "all", queueing_s, 0.0))
-    rows.append(row(END_TO_END_STAGE, "all", run.detection_latency_s, sum(analytic_s.values())))
-    return rows
 
 
 def _decision_row(policy: OffloadPolicy, point: Point) -> dict[str, Any]:
@@ -131,47 +88,53 @@ def _git_commit() -> str | None:
 
 
 def config_hash(scenario: Scenario) -> str:
+    """Hash of every point's resolved spec: a resumed run must have the same one."""
     blob = json.dumps(
         [p.spec.model_dump(mode="json") for p in scenario.points], sort_keys=True
     ).encode()
     return hashlib.sha256(blob).hexdigest()[:16]
 
 
-def run(
-    scenario: Scenario | str | Path,
-    out_dir: str | Path | None = None,
-    *,
-    overrides: list[str] | None = None,
-    progress: bool = True,
-) -> RunResult:
-    """Simulate every sweep point and scheme; compute B1/B2; write results and reports."""
-    if not isinstance(scenario, Scenario):
-        scenario = load_scenario(scenario, overrides)
-    breakdown_rows: list[dict] = []
-    trace_frames: list[pd.DataFrame] = []
-    frame_tables: list[pd.DataFrame] = []
-    budget_rows: list[dict] = []
-    jobs = [(p, s) for p in scenario.points for s in p.spec.schemes]
-    bar = tqdm(jobs, desc=f"{scenario.name}", unit="run", disable=not progress, leave=False)
-    for point, scheme in bar:
-        model = DetectionModel(point.spec)
-        result = simulate_detection(point.spec, scheme)
-        breakdown_rows.extend(_breakdown_rows(point, result, model))
-        tags = {"point": point.index, "scheme": scheme}
-        trace_frames.append(pd.DataFrame(result.trace, columns=TRACE_COLUMNS).assign(**tags))
-        frame_tables.append(pd.DataFrame(result.frames, columns=FRAME_COLUMNS).assign(**tags))
+def _points_table(scenario: Scenario) -> pd.DataFrame:
+    rows = []
     for point in scenario.points:
-        budget = DetectionModel(point.spec).uplink.at(point.spec.channel.uplink.bandwidth_hz)
-        budget_rows.append({"point": point.index, **point.overrides, **budget.as_dict()})
+        row: dict[str, Any] = {
+            "point": point.index,
+            "bandwidth_hz": point.spec.channel.uplink.bandwidth_hz,
+        }
+        for key, value in point.overrides.items():
+            row[key] = value if isinstance(value, int | float | str) else json.dumps(value)
+        rows.append(row)
+    return pd.DataFrame(rows)
 
+
+def _manifest(scenario: Scenario, executor: str, workers: int | None) -> dict[str, Any]:
+    return {
+        "scenario": scenario.name,
+        "source": Path(scenario.source).as_posix(),
+        "description": scenario.spec.description,
+        "seed": scenario.spec.seed,
+        "points": len(scenario.points),
+        "swept_keys": scenario.swept_keys,
+        "config_hash": config_hash(scenario),
+        "package_version": __version__,
+        "git_commit": _git_commit(),
+        "python": platform.python_version(),
+        "executor": executor,
+        "workers": workers,
+        "started_utc": datetime.now(UTC).isoformat(timespec="seconds"),
+    }
+
+
+def _analytic_thresholds(scenario: Scenario) -> tuple[list[dict[str, Any]], list[dict]]:
     groups: dict[tuple, Point] = {}
     for point in scenario.points:
         groups.setdefault(_group_key(point), point)
-    threshold_groups = []
-    curve_rows = []
+    entries, curve_rows = [], []
     for group_index, (key, point) in enumerate(groups.items()):
         spec = point.spec
         entry: dict[str, Any] = {"group": group_index, "overrides": dict(key)}
+        marks: list[float] = []
         if spec.thresholds.enabled:
             found = offloading_thresholds(spec)
             policy = OffloadPolicy.from_thresholds(found)
@@ -188,9 +151,8 @@ def run(
                 }
             )
             marks = [found.b1_hz, found.b2_hz]
-        else:
-            marks = []
-        threshold_groups.append(entry)
+        entry["points"] = [p.index for p in scenario.points if _group_key(p) == key]
+        entries.append(entry)
         lo, hi = _curve_range_hz(scenario, marks)
         grid = list(np.geomspace(lo, hi, spec.report.curve_points))
         for scheme in spec.schemes:
@@ -203,51 +165,140 @@ def run(
                         "latency_ms": latency * 1e3,
                     }
                 )
-    thresholds = {k: v for k, v in threshold_groups[0].items() if k not in ("group", "overrides")}
-    thresholds["groups"] = threshold_groups
+    return entries, curve_rows
+
+
+def _des_thresholds(scenario: Scenario, faults: pd.DataFrame, groups: list[dict]) -> None:
+    spec = scenario.spec
+    needed = {"local_task", "local_motion", "edge"}
+    if not needed <= set(spec.schemes):
+        return
+    bandwidth_of = {p.index: p.spec.channel.uplink.bandwidth_hz for p in scenario.points}
+    for group in groups:
+        members = group["points"]
+        if len({bandwidth_of[p] for p in members}) < 2:
+            continue
+        part = faults[faults["point"].isin(members)]
+        rng = stream(spec.seed, "bootstrap", group["group"])
+        group["des"] = {
+            statistic: aggregate.des_thresholds(
+                part,
+                {p: bandwidth_of[p] for p in members},
+                statistic=statistic,
+                bootstrap=spec.report.bootstrap,
+                rng=rng,
+                confidence=spec.statistics.confidence,
+            )
+            for statistic in ("mean", "p95")
+        }
+
+
+def run(
+    scenario: Scenario | str | Path,
+    out_dir: str | Path | None = None,
+    *,
+    overrides: list[str] | None = None,
+    progress: bool = True,
+    executor: str = "processes",
+    workers: int | None = None,
+    dask_address: str | None = None,
+    resume: bool = False,
+) -> RunResult:
+    """Simulate every sweep point and scheme; compute B1/B2; write results and reports.
+
+    ``executor`` is ``serial``, ``processes`` (the default; one worker per core unless
+    ``workers`` is given) or ``dask`` (``dask_address`` of a scheduler, or a local
+    cluster). The same seed gives the same results whatever the executor and worker count.
+    """
+    if not isinstance(scenario, Scenario):
+        scenario = load_scenario(scenario, overrides)
+    spec = scenario.spec
+    point_store = PointStore(out_dir) if out_dir is not None else None
+    manifest = _manifest(scenario, executor, workers)
+    if point_store is not None:
+        if resume:
+            point_store.check_compatible(manifest["config_hash"])
+        else:
+            for stale in point_store.keys():  # noqa: SIM118 (a store, not a dict)
+                point_store.path(stale).unlink()
+        point_store.write_manifest(manifest)
+    tasks = [
+        Task(p.index, f"point-{p.index:05d}", PointPayload(p.index, p.spec, spec.report.trace))
+        for p in scenario.points
+    ]
+    chosen = executor
+    if executor == "processes" and (len(tasks) == 1 or workers == 1):
+        chosen = "serial"
+    frames = run_tasks(
+        tasks,
+        simulate_point,
+        store=point_store,
+        executor=chosen,
+        workers=workers,
+        dask_address=dask_address,
+        resume=resume,
+        progress=progress,
+        desc=scenario.name,
+    )
+    rows = pd.concat(frames, ignore_index=True)
+    kinds = aggregate.split_kinds(rows)
+    points = _points_table(scenario)
+    faults, ues = kinds["fault"], kinds["ue"]
+    stats = spec.statistics
+    breakdown = aggregate.breakdown_table(faults, ues, points)
+    summary = aggregate.summary_table(
+        faults,
+        points,
+        deadline_s=stats.deadline_s,
+        quantiles=stats.quantiles,
+        confidence=stats.confidence,
+    )
+    per_ue = aggregate.per_ue_table(faults, ues, points, stats.deadline_s)
+    groups, curve_rows = _analytic_thresholds(scenario)
+    _des_thresholds(scenario, faults, groups)
+    thresholds = {k: v for k, v in groups[0].items() if k not in ("group", "overrides", "points")}
+    thresholds["groups"] = groups
+    budgets = []
+    for point in scenario.points:
+        budget = DetectionModel(point.spec).uplink.at(point.spec.channel.uplink.bandwidth_hz)
+        budgets.append({"point": point.index, **budget.as_dict()})
+    budget_table = pd.DataFrame(budgets).drop(columns="bandwidth_hz")
     result = RunResult(
-        breakdown=pd.DataFrame(breakdown_rows),
-        trace=pd.concat(trace_frames, ignore_index=True),
-        frames=pd.concat(frame_tables, ignore_index=True),
+        breakdown=breakdown,
+        summary=summary,
+        per_ue=per_ue,
+        samples=faults,
+        trace=kinds["trace"],
+        frames=kinds["frame"],
         curves=pd.DataFrame(curve_rows),
-        link_budget=pd.DataFrame(budget_rows),
+        link_budget=points.merge(budget_table, on="point"),
         thresholds=thresholds,
     )
     if out_dir is not None:
-        _write(scenario, result, Path(out_dir))
+        manifest["finished_utc"] = datetime.now(UTC).isoformat(timespec="seconds")
+        manifest["executor"] = chosen
+        _write(scenario, result, Path(out_dir), manifest)
     return result
 
 
-def _write(scenario: Scenario, result: RunResult, out_dir: Path) -> None:
+def _write(scenario: Scenario, result: RunResult, out_dir: Path, manifest: dict) -> None:
     from gocfdr_des.reporting.report import write_reports
 
     runs = store.RunStore(out_dir)
     runs.write_table(store.BREAKDOWN_CSV, result.breakdown)
+    runs.write_table(store.SUMMARY_CSV, result.summary)
+    runs.write_table(store.PER_UE_CSV, result.per_ue)
     runs.write_table(store.TRACE_CSV, result.trace)
     runs.write_table(store.FRAMES_CSV, result.frames)
     runs.write_table(store.CURVES_CSV, result.curves)
     runs.write_table(store.LINK_BUDGET_CSV, result.link_budget)
+    result.samples.to_parquet(out_dir / SAMPLES_PARQUET, index=False)
     runs.write_json(store.THRESHOLDS_JSON, result.thresholds)
     runs.write_json(store.SCENARIO_JSON, scenario.spec.model_dump(mode="json", by_alias=True))
     reference = scenario.spec.report.reference
     if reference:
         ref = load_reference(scenario.base_dir / reference)
         runs.write_json(store.REFERENCE_JSON, ref.model_dump(mode="json"))
-    runs.write_json(
-        store.MANIFEST_JSON,
-        {
-            "scenario": scenario.name,
-            "source": Path(scenario.source).as_posix(),
-            "description": scenario.spec.description,
-            "seed": scenario.spec.seed,
-            "points": len(scenario.points),
-            "swept_keys": scenario.swept_keys,
-            "config_hash": config_hash(scenario),
-            "package_version": __version__,
-            "git_commit": _git_commit(),
-            "python": platform.python_version(),
-            "created_utc": datetime.now(UTC).isoformat(timespec="seconds"),
-        },
-    )
+    PointStore(out_dir).write_manifest(manifest)
     result.out_dir = out_dir
     write_reports(out_dir)

@@ -34,11 +34,21 @@ class BlockFadingGains:
     def block_end_s(self, time_s: float) -> float:
         return (self.block_index(time_s) + 1) * self.coherence_s
 
-    def gain(self, block: int) -> float:
-        while block >= len(self._gains):
-            fresh = self.fading.sample(self._rng, size=_CHUNK)
+    def _ensure(self, blocks: int) -> None:
+        if blocks > len(self._gains):
+            extra = max(_CHUNK, blocks - len(self._gains))
+            extra = -(-extra // _CHUNK) * _CHUNK
+            fresh = self.fading.sample(self._rng, size=extra)
             self._gains = np.concatenate([self._gains, fresh])
+
+    def gain(self, block: int) -> float:
+        self._ensure(block + 1)
         return float(self._gains[block])
+
+    def gains(self, first_block: int, count: int) -> np.ndarray:
+        """Gains of blocks ``first_block .. first_block + count - 1``."""
+        self._ensure(first_block + count)
+        return self._gains[first_block : first_block + count]
 
     def gain_at(self, time_s: float) -> float:
         return self.gain(self.block_index(time_s))

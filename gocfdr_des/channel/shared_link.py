@@ -23,6 +23,7 @@ import math
 from collections.abc import Generator
 from dataclasses import dataclass, field
 
+import numpy as np
 import simpy
 
 from gocfdr_des.channel.bandwidth_profile import BandwidthProfile
@@ -53,7 +54,7 @@ class Radio:
     blocks_served: int = 0
     blocks_in_outage: int = 0
     snr_1hz_linear: float = field(init=False)
-    _last_block: int = field(default=-1, init=False, repr=False)
+    last_block: int = field(default=-1, init=False, repr=False)
 
     def __post_init__(self) -> None:
         # SNR of the whole received power against the noise in 1 Hz, without fading:
@@ -64,16 +65,6 @@ class Radio:
 
     def gain_at(self, time_s: float) -> float:
         return self.budget.fading.mean if self.gains is None else self.gains.gain_at(time_s)
-
-    def count_block(self, time_s: float, in_outage: bool) -> None:
-        """Count each coherence block this radio transmits in once (for outage statistics)."""
-        if self.gains is None:
-            return
-        block = self.gains.block_index(time_s)
-        if block != self._last_block:
-            self._last_block = block
-            self.blocks_served += 1
-            self.blocks_in_outage += in_outage
 
 
 @dataclass
@@ -136,21 +127,100 @@ class SharedLink:
         return len(self._active)
 
     # -- rates -------------------------------------------------------------------------
-    def _rate_bps(self, radio: Radio, n: int, bandwidth_hz: float, now: float) -> float:
-        gain = radio.gain_at(now)
+    def _spectral(self, snr: np.ndarray) -> np.ndarray:
+        spectral = np.log1p(snr) / _LN2
+        if self.rate_mode == "fixed":
+            spectral = np.where(spectral >= self.target_se, self.target_se, 0.0)
+        return spectral
+
+    def _epoch(self, now: float) -> tuple[np.ndarray, np.ndarray, int | None]:
+        """Rates of every active transfer over the coming blocks.
+
+        Returns ``edges`` (block boundaries from ``now``; the last is the epoch's end),
+        ``rates`` (transfers x blocks, bit/s) and the index of the first block (or None
+        when no radio fades). Rates are constant within a block because the active set and
+        the bandwidth are, until the next event.
+        """
+        n = len(self._active)
+        bandwidth_hz = self.bandwidth.value_at(now)
+        t_change = self.bandwidth.next_change_s(now)
         if self.access == "ofdma":
             share_hz, time_share = bandwidth_hz / n, 1.0
         else:
             share_hz, time_share = bandwidth_hz, 1.0 / n
-        snr = radio.snr_1hz_linear * gain / share_hz
-        spectral = math.log1p(snr) / _LN2
-        if self.rate_mode == "fixed":
-            spectral = self.target_se if spectral >= self.target_se else 0.0
-        return time_share * share_hz * spectral
+        snr_1hz = np.array([a.radio.snr_1hz_linear for a in self._active])
+        fading = [a.radio.gains for a in self._active]
+        reference = next((g for g in fading if g is not None), None)
+        if reference is None:
+            gains = np.array([[a.radio.budget.fading.mean] for a in self._active])
+            edges = np.array([now, t_change])
+            first_block = None
+        else:
+            coherence_s = reference.coherence_s
+            first_block = reference.block_index(now)
+            # enough blocks to finish the largest remaining transfer at its mean rate, x2
+            mean_rate = time_share * share_hz * self._spectral(snr_1hz / share_hz)
+            with np.errstate(divide="ignore"):
+                need_s = max(a.remaining_bits for a in self._active) / max(mean_rate.min(), 1.0)
+            count = int(min(max(2 * need_s / coherence_s + 2, 4), 4096))
+            edges = (first_block + 1 + np.arange(count)) * coherence_s
+            edges = np.concatenate([[now], edges[edges < t_change]])
+            if t_change < math.inf and len(edges) <= count:
+                edges = np.append(edges, t_change)
+            blocks = len(edges) - 1
+            gains = np.array(
+                [
+                    g.gains(first_block, blocks)
+                    if g is not None
+                    else np.full(blocks, a.radio.budget.fading.mean)
+                    for g, a in zip(fading, self._active, strict=True)
+                ]
+            )
+        rates = time_share * share_hz * self._spectral(snr_1hz[:, None] * gains / share_hz)
+        return edges, rates, first_block
 
-    def _next_block_s(self, now: float) -> float:
-        ends = [a.radio.gains.block_end_s(now) for a in self._active if a.radio.gains is not None]
-        return min(ends, default=math.inf)
+    @staticmethod
+    def _delivered_bits(edges: np.ndarray, rates: np.ndarray, until_s: float) -> np.ndarray:
+        durations = np.clip(np.minimum(edges[1:], until_s) - edges[:-1], 0.0, None)
+        return (rates * durations).sum(axis=1)
+
+    @staticmethod
+    def _finish_times(edges: np.ndarray, rates: np.ndarray, remaining: np.ndarray) -> np.ndarray:
+        durations = np.diff(edges)
+        with np.errstate(invalid="ignore"):
+            capacity = rates * durations
+            capacity = np.where(np.isfinite(capacity), capacity, np.where(rates > 0, np.inf, 0.0))
+        cumulative = np.cumsum(capacity, axis=1)
+        out = np.full(len(remaining), math.inf)
+        for i, need in enumerate(remaining):
+            j = int(np.searchsorted(cumulative[i], need))
+            if j < cumulative.shape[1]:
+                before = cumulative[i, j - 1] if j > 0 else 0.0
+                out[i] = edges[j] + (need - before) / rates[i, j]
+        return out
+
+    @staticmethod
+    def _count_blocks(
+        serving: list[_Active],
+        edges: np.ndarray,
+        rates: np.ndarray,
+        first: int | None,
+        until_s: float,
+    ) -> None:
+        if first is None:
+            return
+        touched = int(np.searchsorted(edges, until_s, side="left"))  # blocks begun before until
+        touched = max(1, min(touched, rates.shape[1]))
+        for item, row in zip(serving, rates, strict=True):
+            radio = item.radio
+            if radio.gains is None:
+                continue
+            for j in range(touched):
+                block = first + j
+                if block > radio.last_block:
+                    radio.last_block = block
+                    radio.blocks_served += 1
+                    radio.blocks_in_outage += bool(row[j] == 0.0)
 
     # -- the fluid server ----------------------------------------------------------------
     def _serve(self) -> Generator[simpy.Event, object, None]:
@@ -161,29 +231,25 @@ class SharedLink:
                 yield self._wake
             now = env.now
             self._wake = env.event()
-            n = len(self._active)
-            bandwidth_hz = self.bandwidth.value_at(now)
-            for item in self._active:
-                item.rate_bps = self._rate_bps(item.radio, n, bandwidth_hz, now)
-                item.radio.count_block(now, item.rate_bps == 0.0)
-            finish_s = [
-                (a.remaining_bits / a.rate_bps if a.rate_bps > 0 else math.inf)
-                for a in self._active
-            ]
-            horizon_s = min(self._next_block_s(now), self.bandwidth.next_change_s(now)) - now
-            step_s = min(min(finish_s), horizon_s)
-            if not math.isfinite(step_s):
+            edges, rates, first = self._epoch(now)
+            serving = list(self._active)
+            remaining = np.array([a.remaining_bits for a in serving])
+            finish = self._finish_times(edges, rates, remaining)
+            end_s = min(float(finish.min()), float(edges[-1]))
+            if not math.isfinite(end_s):
                 raise RuntimeError(f"link {self.name}: no transfer can progress (all rates zero)")
-            timer = env.timeout(max(step_s, 0.0))
+            timer = env.timeout(max(end_s - now, 0.0))
             yield timer | self._wake
-            elapsed = env.now - now
-            finished_by_timer = timer.processed or timer.triggered
+            reached = env.now
+            self._count_blocks(serving, edges, rates, first, reached)
+            delivered = self._delivered_bits(edges, rates, reached)
+            arrived = self._active[len(serving) :]
             still = []
-            for item, t_finish in zip(self._active, finish_s, strict=True):
-                item.remaining_bits -= item.rate_bps * elapsed
-                due = finished_by_timer and t_finish <= step_s * (1 + 1e-12)
+            for item, t_finish, bits in zip(serving, finish, delivered, strict=True):
+                item.remaining_bits -= bits
+                due = t_finish <= reached * (1 + 1e-12) + 1e-15
                 if due or item.remaining_bits <= item.payload_bits * 1e-12:
                     item.done.succeed()
                 else:
                     still.append(item)
-            self._active = still
+            self._active = still + arrived

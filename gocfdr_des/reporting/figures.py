@@ -9,6 +9,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
+import numpy as np
 import pandas as pd
 
 from gocfdr_des.stages import END_TO_END_STAGE, SCHEME_LABELS
@@ -23,9 +24,15 @@ _SCHEME_COLOURS = {"local_task": "#2a7f62", "local_motion": "#c0392b", "edge": "
 
 
 def latency_vs_bandwidth(
-    curves: pd.DataFrame, breakdown: pd.DataFrame, thresholds: dict, path: Path, title: str
+    curves: pd.DataFrame,
+    breakdown: pd.DataFrame,
+    thresholds: dict,
+    path: Path,
+    title: str,
+    summary: pd.DataFrame | None = None,
 ) -> None:
-    """Detection latency vs bandwidth (log axes): analytic curves, DES points, B1/B2, regions."""
+    """Detection latency vs bandwidth (log axes): analytic curves, DES means with their
+    5-95 % band when replicated, B1/B2 and the local / hybrid / edge regions."""
     fig, ax = plt.subplots(figsize=(7.5, 5.6), dpi=150)
     group0 = curves[curves["group"] == curves["group"].min()]
     lo, hi = group0["bandwidth_hz"].min(), group0["bandwidth_hz"].max()
@@ -50,6 +57,19 @@ def latency_vs_bandwidth(
             label=f"{SCHEME_LABELS.get(scheme, scheme)}",
         )
     des = breakdown[breakdown["stage"] == END_TO_END_STAGE]
+    if summary is not None and "p5_ms" in summary and "p95_ms" in summary:
+        ends = summary[(summary["stage"] == END_TO_END_STAGE) & (summary["samples"] > 1)]
+        for scheme, frame in ends.groupby("scheme", sort=False):
+            frame = frame.sort_values("bandwidth_hz")
+            ax.fill_between(
+                frame["bandwidth_hz"] / 1e6,
+                frame["p5_ms"],
+                frame["p95_ms"],
+                color=_SCHEME_COLOURS.get(scheme),
+                alpha=0.18,
+                lw=0,
+                label=f"DES 5-95 %: {scheme}",
+            )
     for scheme, frame in des.groupby("scheme", sort=False):
         ax.plot(
             frame["bandwidth_hz"] / 1e6,
@@ -84,3 +104,80 @@ def latency_vs_bandwidth(
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path)
     plt.close(fig)
+
+
+def _select_points(points: list[int], limit: int = 5) -> list[int]:
+    if len(points) <= limit:
+        return points
+    idx = np.unique(np.linspace(0, len(points) - 1, limit).round().astype(int))
+    return [points[i] for i in idx]
+
+
+def latency_cdf(samples: pd.DataFrame, path: Path, title: str) -> bool:
+    """Empirical CDF of end-to-end detection latency, one panel per scheme, a few bandwidths."""
+    ends = samples[samples["stage"] == END_TO_END_STAGE]
+    if ends.empty:
+        return False
+    schemes = list(dict.fromkeys(ends["scheme"]))
+    fig, axes = plt.subplots(
+        1, len(schemes), figsize=(3.4 * len(schemes), 3.4), dpi=150, sharey=True, squeeze=False
+    )
+    bandwidth_of = ends.groupby("point")["bandwidth_hz"].first()
+    chosen = _select_points(sorted(bandwidth_of.index, key=bandwidth_of.get))
+    for ax, scheme in zip(axes[0], schemes, strict=True):
+        for point in chosen:
+            values = np.sort(
+                ends[(ends["scheme"] == scheme) & (ends["point"] == point)]["latency_ms"].to_numpy()
+            )
+            if len(values):
+                ax.step(
+                    values,
+                    np.arange(1, len(values) + 1) / len(values),
+                    where="post",
+                    label=f"{bandwidth_of[point] / 1e6:.3g} MHz",
+                )
+        ax.set_xscale("log")
+        ax.set_title(SCHEME_LABELS.get(scheme, scheme), fontsize=8)
+        ax.set_xlabel("Detection latency (ms)")
+        ax.grid(True, which="both", alpha=0.3)
+    axes[0][0].set_ylabel("CDF")
+    axes[0][-1].legend(fontsize=7, loc="lower right")
+    fig.suptitle(title, fontsize=10)
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
+    return True
+
+
+def deadline_miss_vs_bandwidth(summary: pd.DataFrame, path: Path, title: str) -> bool:
+    """P(detection latency > deadline) against bandwidth with Wilson intervals."""
+    ends = summary[summary["stage"] == END_TO_END_STAGE]
+    if ends["bandwidth_hz"].nunique() < 2:
+        return False
+    fig, ax = plt.subplots(figsize=(7.0, 4.0), dpi=150)
+    for scheme, frame in ends.groupby("scheme", sort=False):
+        frame = frame.sort_values("bandwidth_hz")
+        p = frame["deadline_miss_p"].to_numpy()
+        err = np.vstack([p - frame["deadline_miss_ci_low"], frame["deadline_miss_ci_high"] - p])
+        ax.errorbar(
+            frame["bandwidth_hz"] / 1e6,
+            p,
+            yerr=err,
+            marker="o",
+            ms=3,
+            capsize=2,
+            color=_SCHEME_COLOURS.get(scheme),
+            label=SCHEME_LABELS.get(scheme, scheme),
+        )
+    deadline = ends["deadline_ms"].iloc[0]
+    ax.set_xscale("log")
+    ax.set_ylim(-0.02, 1.02)
+    ax.set_xlabel("Uplink bandwidth (MHz)")
+    ax.set_ylabel(f"P(detection latency > {deadline:g} ms)")
+    ax.set_title(title, fontsize=10)
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
+    return True

@@ -7,7 +7,11 @@ from pathlib import Path
 
 import pandas as pd
 
-from gocfdr_des.reporting.figures import latency_vs_bandwidth
+from gocfdr_des.reporting.figures import (
+    deadline_miss_vs_bandwidth,
+    latency_cdf,
+    latency_vs_bandwidth,
+)
 from gocfdr_des.reporting.tables import (
     breakdown_latex,
     breakdown_markdown,
@@ -20,17 +24,27 @@ from gocfdr_des.results import store
 from gocfdr_des.stages import END_TO_END_STAGE
 
 FIGURE_PNG = "detection_latency_vs_bandwidth.png"
+CDF_PNG = "detection_latency_cdf.png"
+DEADLINE_PNG = "deadline_miss_vs_bandwidth.png"
 REPORT_MD = "report.md"
 BREAKDOWN_MD = "breakdown.md"
 BREAKDOWN_TEX = "breakdown.tex"
 COMPARISON_CSV = "comparison.csv"
 
 ASSUMPTIONS = """\
-- The uplink runs at the Shannon rate of the **mean** SNR, `SNR = P E[g] / (PL sigma^2)`
-  (Sec. III-D); fading enters only through `E[g] = Omega`. Noise is
-  `N0 + 10 log10(B) + NF`, so it grows with bandwidth (Table I's -114 dBm is the 1 MHz value).
-- Stage costs are the profiled constants of the hardware profiles; the UE runs one stage
-  at a time, the edge server runs up to `servers` jobs at once.
+- With `fading.mode: mean` the uplink runs at the Shannon rate of the **mean** SNR,
+  `SNR = P E[g] / (PL sigma^2)` (Sec. III-D, the paper's static analysis). With
+  `fading.mode: block` each coherence block draws `g ~ Gamma(m, Omega/m)` and carries
+  `b T_c log2(1 + SNR g)` bits (adaptive rate), or nothing when below a fixed target rate
+  (outage, retried in the next block). Noise is `N0 + 10 log10(b) + NF` for the bandwidth `b`
+  a transfer gets, so it grows with bandwidth (Table I's -114 dBm is the 1 MHz value).
+- Concurrent transfers share the band equally (OFDMA) or in round-robin time slots (TDMA,
+  taken as a fluid time share); the edge server is a queue of `servers` GPUs (FIFO, or
+  motion-level faults first). A frame's consecutive stages on one device run in one hold.
+- Stage costs are the profiles' distributions (fixed unless stated), drawn per frame.
+- Mean confidence intervals are Student t over replication means; quantile intervals are
+  distribution-free order-statistic intervals and the deadline-miss interval is Wilson's,
+  both pooling the faults of all replications.
 - Detection latency runs from the fault to the end of detection of the first frame captured
   at or after the fault that the pipeline accepts. `frame_wait` is the time from the fault to
   that capture, `queueing` the time the frame waited for admission and resources.
@@ -124,9 +138,9 @@ def _frames_table(breakdown: pd.DataFrame) -> str:
         [
             format_hz(r["bandwidth_hz"]),
             r["scheme"],
-            str(r["frames_captured"]),
-            str(r["frames_dropped"]),
-            str(r["detecting_frame"]),
+            f"{r['frames_captured']:.4g}",
+            f"{r['frames_dropped']:.4g}",
+            f"{int(r['undetected'])}",
             f"{r['latency_ms']:.2f}",
             f"{r['analytic_ms']:.2f}",
         ]
@@ -135,11 +149,116 @@ def _frames_table(breakdown: pd.DataFrame) -> str:
     header = [
         "Bandwidth",
         "Scheme",
-        "Frames captured",
-        "Frames dropped",
-        "Detecting frame",
-        "DES end-to-end (ms)",
+        "Frames captured (mean)",
+        "Frames dropped (mean)",
+        "Undetected faults",
+        "DES end-to-end mean (ms)",
         "Analytic (ms)",
+    ]
+    return markdown_table(header, rows)
+
+
+def _ci(low: float, high: float) -> str:
+    if not (math.isfinite(low) and math.isfinite(high)):
+        return ""
+    return f" [{low:.4g}, {high:.4g}]"
+
+
+def _statistics_table(summary: pd.DataFrame) -> str:
+    ends = summary[summary["stage"] == END_TO_END_STAGE]
+    rows = []
+    for r in ends.to_dict("records"):
+        p95 = f"{r['p95_ms']:.4g}{_ci(r['p95_ci_low_ms'], r['p95_ci_high_ms'])}"
+        miss = f"{r['deadline_miss_p']:.3f}"
+        miss += _ci(r["deadline_miss_ci_low"], r["deadline_miss_ci_high"])
+        rows.append(
+            [
+                format_hz(r["bandwidth_hz"]),
+                r["scheme"],
+                str(int(r["replications"])),
+                str(int(r["samples"])),
+                f"{r['mean_ms']:.4g}{_ci(r['mean_ci_low_ms'], r['mean_ci_high_ms'])}",
+                f"{r['p50_ms']:.4g}",
+                p95,
+                f"{r['p99_ms']:.4g}",
+                miss,
+            ]
+        )
+    deadline = ends["deadline_ms"].iloc[0] if len(ends) else float("nan")
+    header = [
+        "Bandwidth",
+        "Scheme",
+        "Replications",
+        "Faults",
+        "Mean (ms) [95 % CI]",
+        "p50 (ms)",
+        "p95 (ms) [95 % CI]",
+        "p99 (ms)",
+        f"P(> {deadline:g} ms) [95 % CI]",
+    ]
+    return markdown_table(header, rows)
+
+
+def _des_thresholds_section(thresholds: dict) -> str:
+    lines = []
+    for group in thresholds.get("groups", []):
+        des = group.get("des")
+        if not des:
+            continue
+        label = ", ".join(f"{k}={v}" for k, v in group["overrides"].items()) or "all points"
+        lines.append(
+            f"Under the simulated channel: crossings of the swept DES curves ({label}), with "
+            "95 % bootstrap intervals over replications:\n"
+        )
+        rows = []
+        for statistic, entry in des.items():
+            for name in ("B1", "B2"):
+                value = entry[f"{name}_hz"]
+                ci = entry[f"{name}_ci_hz"]
+                rows.append(
+                    [
+                        name,
+                        statistic,
+                        format_hz(value) if value is not None else "no crossing in the sweep",
+                        f"[{format_hz(ci[0])}, {format_hz(ci[1])}]" if ci else "",
+                        str(entry["replications"]),
+                    ]
+                )
+        header = ["Threshold", "Curve", "Bandwidth", "95 % CI", "Replications"]
+        lines.append(markdown_table(header, rows))
+        lines.append("")
+    return "\n".join(lines)
+
+
+def _per_ue_table(per_ue: pd.DataFrame) -> str:
+    rows = []
+    for r in per_ue.to_dict("records"):
+        outage = r["outage_fraction"]
+        rows.append(
+            [
+                format_hz(r["bandwidth_hz"]),
+                r["scheme"],
+                str(int(r["ue"])),
+                f"{r['distance_m']:.1f}",
+                str(int(r["faults"])),
+                f"{r['end_to_end_mean_ms']:.4g}",
+                f"{r['end_to_end_p95_ms']:.4g}",
+                f"{r['deadline_miss_p']:.3f}",
+                f"{outage:.3f}" if isinstance(outage, float) and math.isfinite(outage) else "",
+                f"{r['frames_dropped']:.4g}",
+            ]
+        )
+    header = [
+        "Bandwidth",
+        "Scheme",
+        "UE",
+        "Distance (m)",
+        "Faults",
+        "Mean (ms)",
+        "p95 (ms)",
+        "P(miss)",
+        "Outage blocks",
+        "Dropped frames (mean)",
     ]
     return markdown_table(header, rows)
 
@@ -158,16 +277,29 @@ def write_reports(out_dir: str | Path) -> Path:
     manifest = runs.json(store.MANIFEST_JSON)
     curves = runs.table(store.CURVES_CSV)
     budget = runs.table(store.LINK_BUDGET_CSV)
+    summary = runs.table(store.SUMMARY_CSV)
+    per_ue = runs.table(store.PER_UE_CSV)
+    samples = pd.read_parquet(runs.path("samples.parquet"))
+    samples = samples.merge(budget[["point", "bandwidth_hz"]], on="point", how="left")
 
     table_md = breakdown_markdown(breakdown)
     runs.write_text(BREAKDOWN_MD, table_md)
     runs.write_text(BREAKDOWN_TEX, breakdown_latex(breakdown))
+    name = manifest["scenario"]
     latency_vs_bandwidth(
         curves,
         breakdown,
         thresholds,
         runs.path(FIGURE_PNG),
-        title=f"{manifest['scenario']}: detection latency vs bandwidth",
+        title=f"{name}: detection latency vs bandwidth",
+        summary=summary,
+    )
+    replicated = int(summary["samples"].max()) > 1
+    has_cdf = replicated and latency_cdf(
+        samples, runs.path(CDF_PNG), f"{name}: detection latency CDF"
+    )
+    has_deadline = replicated and deadline_miss_vs_bandwidth(
+        summary, runs.path(DEADLINE_PNG), f"{name}: deadline-miss probability"
     )
 
     sections = [
@@ -181,14 +313,25 @@ def write_reports(out_dir: str | Path) -> Path:
         "## Payloads\n",
         _payload_table(breakdown) + "\n",
         "## Detection latency breakdown\n",
+        "Means over every detected fault of every replication.\n" if replicated else "",
         table_md,
+        "## Detection latency statistics\n",
+        _statistics_table(summary) + "\n",
         "## Offloading thresholds and Algorithm 1\n",
+        "At the mean SNR (analytic model):\n",
         _thresholds_section(thresholds),
+        _des_thresholds_section(thresholds),
         f"![detection latency vs bandwidth]({FIGURE_PNG})\n",
-        "Lines: analytic model; markers: DES runs of the sweep points.\n",
-        "## Frames\n",
-        _frames_table(breakdown) + "\n",
+        "Lines: analytic model; markers: DES means of the sweep points"
+        + ("; bands: DES 5-95 % of detection latency.\n" if replicated else ".\n"),
     ]
+    if has_cdf:
+        sections.append(f"![detection latency CDF]({CDF_PNG})\n")
+    if has_deadline:
+        sections.append(f"![deadline-miss probability]({DEADLINE_PNG})\n")
+    if per_ue["ue"].nunique() > 1:
+        sections += ["## Per-UE results\n", _per_ue_table(per_ue) + "\n"]
+    sections += ["## Frames\n", _frames_table(breakdown) + "\n"]
     if runs.exists(store.REFERENCE_JSON):
         reference = runs.json(store.REFERENCE_JSON)
         comparison = comparison_frame(breakdown, reference, thresholds)

@@ -15,6 +15,8 @@ from typing import Any
 import pandas as pd
 
 BREAKDOWN_CSV = "breakdown.csv"
+SUMMARY_CSV = "summary.csv"
+PER_UE_CSV = "per_ue.csv"
 TRACE_CSV = "trace.csv"
 FRAMES_CSV = "frames.csv"
 CURVES_CSV = "curves.csv"

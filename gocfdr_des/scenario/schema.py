@@ -285,6 +285,12 @@ class SimulationConfig(StrictModel):
     """How the DES runs one point (Sec. IV-C timing; frame policy is this tool's)."""
 
     fault_time_s: DurationS = Field(0.0, alias="fault_time", ge=0)
+    fault_spread_s: DurationS = Field(
+        0.0,
+        alias="fault_spread",
+        ge=0,
+        description="the single fault falls uniformly in [fault_time, fault_time + spread]",
+    )
     frame_policy: Literal["skip", "latest", "queue"] = Field(
         "skip",
         description="captures while the pipeline is full: skip them, keep only the latest, "
@@ -365,7 +371,7 @@ class ReplicationsConfig(StrictModel):
 
 class StatisticsConfig(StrictModel):
     deadline_s: DurationS = Field(0.2, alias="deadline", gt=0)
-    quantiles: list[float] = Field(default_factory=lambda: [0.5, 0.9, 0.95, 0.99])
+    quantiles: list[float] = Field(default_factory=lambda: [0.05, 0.5, 0.9, 0.95, 0.99])
     confidence: float = Field(0.95, gt=0, lt=1)
 
     @field_validator("quantiles")
@@ -398,6 +404,8 @@ class ReportConfig(StrictModel):
     curve_max_hz: FrequencyHz | None = Field(None, alias="curve_max", gt=0)
     curve_points: int = Field(241, ge=2)
     reference: str | None = Field(None, description="paper values to compare against (YAML)")
+    trace: bool = Field(True, description="record every frame and stage of replication 0")
+    bootstrap: int = Field(200, ge=0, description="bootstrap resamples for B1/B2 under fading")
 
 
 class SweepConfig(StrictModel):

@@ -47,7 +47,7 @@ def fault_schedule(spec: ScenarioSpec, ue: int, replication: int) -> list[Fault]
     faults = spec.cell.faults
     rng = stream(spec.seed, "rep", replication, "ue", ue, "faults")
     if faults.process == "single":
-        times = [spec.simulation.fault_time_s]
+        times = [spec.simulation.fault_time_s + rng.uniform(0.0, spec.simulation.fault_spread_s)]
     elif faults.process == "schedule":
         times = sorted(faults.times_s or [])
     else:

@@ -12,10 +12,15 @@ from helpers import shipped_scenarios
 
 @pytest.mark.parametrize("path", shipped_scenarios(), ids=lambda p: p.stem)
 def test_shipped_scenario_runs_reproducibly(path, tmp_path) -> None:
+    # replications are capped so CI stays fast; `make reports` runs the files as shipped
     scenario = load_scenario(path)
-    first = run(scenario, tmp_path / "a", progress=False)
-    second = run(load_scenario(path), tmp_path / "b", progress=False)
+    cap = [] if scenario.spec.replications.count <= 4 else ["replications.count=4"]
+    scenario = load_scenario(path, cap)
+    # the same seed gives the same results on another executor and worker count
+    first = run(scenario, tmp_path / "a", progress=False, executor="serial")
+    second = run(load_scenario(path, cap), tmp_path / "b", progress=False, workers=2)
     pd.testing.assert_frame_equal(first.breakdown, second.breakdown)
+    pd.testing.assert_frame_equal(first.summary, second.summary)
     pd.testing.assert_frame_equal(first.trace, second.trace)
     assert first.thresholds == second.thresholds
     assert (tmp_path / "a" / "report.md").is_file()

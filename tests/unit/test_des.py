@@ -20,7 +20,13 @@ def _spec(path, *overrides):
 
 @pytest.mark.parametrize("path", shipped_scenarios(), ids=lambda p: p.stem)
 def test_des_equals_analytic_when_fault_meets_idle_capture(path) -> None:
-    meet = ["simulation.fault_time=0 s", "camera.first_capture=0 s"]
+    meet = [
+        "simulation.fault_time=0 s",
+        "simulation.fault_spread=0 s",
+        "camera.first_capture=0 s",
+        "camera.random_phase=false",
+        "channel.uplink.fading.mode=mean",
+    ]
     for point in load_scenario(path, meet).points:
         for scheme in point.spec.schemes:
             run = simulate_detection(point.spec, scheme)

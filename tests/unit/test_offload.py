@@ -32,7 +32,7 @@ def test_thresholds_sit_where_swept_curves_cross(name, request) -> None:
 
 
 def test_policy_picks_fastest_scheme_at_every_swept_bandwidth(pointcloud_path) -> None:
-    result = run(pointcloud_path, progress=False)
+    result = run(pointcloud_path, progress=False, executor="serial")
     policy = OffloadPolicy(result.thresholds["B1_hz"], result.thresholds["B2_hz"])
     ends = result.breakdown[result.breakdown["stage"] == "end_to_end"]
     table = ends.pivot(index="bandwidth_hz", columns="scheme", values="latency_ms")

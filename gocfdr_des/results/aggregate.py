@@ -1,0 +1,218 @@
+"""From the tidy per-point rows to the tables of a run (pure pandas; no simulator imports).
+
+Statistics conventions: a replication is the independent unit, so the confidence interval
+of a mean uses the per-replication means (Student t over replications); quantiles and the
+deadline-miss probability pool every detected fault (order-statistic and Wilson intervals,
+which treat the faults of one replication as independent).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+from gocfdr_des.results.statistics import mean_ci, quantile_key, summarize
+
+END_TO_END = "end_to_end"
+KEY_COLUMNS = ["point", "scheme", "stage"]
+
+
+def split_kinds(rows: pd.DataFrame) -> dict[str, pd.DataFrame]:
+    """``fault``, ``ue``, ``trace`` and ``frame`` rows, each with only its own columns."""
+    out = {}
+    for kind in ("fault", "ue", "trace", "frame"):
+        part = rows[rows["kind"] == kind] if len(rows) else rows
+        out[kind] = part.dropna(axis=1, how="all").drop(columns="kind", errors="ignore")
+        out[kind] = out[kind].reset_index(drop=True)
+    return out
+
+
+def _point_columns(points: pd.DataFrame) -> list[str]:
+    return [c for c in points.columns if c != "point"]
+
+
+def breakdown_table(faults: pd.DataFrame, ues: pd.DataFrame, points: pd.DataFrame) -> pd.DataFrame:
+    """Mean latency per point, scheme and stage (the Table II view), with counts."""
+    grouped = faults.groupby(KEY_COLUMNS, sort=False)
+    table = grouped.agg(
+        latency_ms=("latency_ms", "mean"),
+        analytic_ms=("analytic_ms", "mean"),
+        payload_bytes=("payload_bytes", "first"),
+        representation=("representation", "first"),
+        location=("location", "first"),
+        replications=("replication", "nunique"),
+        samples=("latency_ms", "size"),
+    ).reset_index()
+    counters = (
+        ues.groupby(["point", "scheme"], sort=False)
+        .agg(
+            frames_captured=("frames_captured", "mean"),
+            frames_dropped=("frames_dropped", "mean"),
+            undetected=("undetected", "sum"),
+        )
+        .reset_index()
+    )
+    first = faults[(faults["replication"] == 0) & (faults["stage"] == END_TO_END)]
+    first = first.groupby(["point", "scheme"], sort=False)["detecting_frame"].first().reset_index()
+    table = table.merge(counters, on=["point", "scheme"], how="left")
+    table = table.merge(first, on=["point", "scheme"], how="left")
+    table = points.merge(table, on="point", how="right")
+    order = [
+        "point",
+        *_point_columns(points),
+        "scheme",
+        "stage",
+        "location",
+        "representation",
+        "latency_ms",
+        "analytic_ms",
+        "payload_bytes",
+        "replications",
+        "samples",
+        "frames_captured",
+        "frames_dropped",
+        "undetected",
+        "detecting_frame",
+    ]
+    return table[order]
+
+
+def _rep_means(frame: pd.DataFrame) -> np.ndarray:
+    return frame.groupby("replication")["latency_ms"].mean().to_numpy() / 1e3
+
+
+def summary_table(
+    faults: pd.DataFrame,
+    points: pd.DataFrame,
+    *,
+    deadline_s: float,
+    quantiles: list[float],
+    confidence: float,
+) -> pd.DataFrame:
+    """Per point, scheme and stage: mean (CI over replications), std, quantiles with CIs,
+    deadline-miss probability (Wilson) and the replication count; latencies in ms."""
+    rows = []
+    for (point, scheme, stage), frame in faults.groupby(KEY_COLUMNS, sort=False):
+        values_s = frame["latency_ms"].to_numpy() / 1e3
+        stats = summarize(
+            values_s, deadline_s=deadline_s, quantiles=quantiles, confidence=confidence
+        )
+        rep_means = _rep_means(frame)
+        if len(rep_means) >= 2:
+            ci = mean_ci(rep_means, confidence)
+            stats["mean_ci_low"], stats["mean_ci_high"] = ci.low, ci.high
+        row: dict[str, Any] = {
+            "point": point,
+            "scheme": scheme,
+            "stage": stage,
+            "replications": frame["replication"].nunique(),
+        }
+        for key, value in stats.items():
+            if key == "n":
+                row["samples"] = value
+            elif key.startswith("deadline_miss") or key == "deadline_s":
+                row[key if key != "deadline_s" else "deadline_ms"] = (
+                    value * 1e3 if key == "deadline_s" else value
+                )
+            else:
+                row[f"{key}_ms"] = value * 1e3
+        rows.append(row)
+    table = pd.DataFrame(rows)
+    return points.merge(table, on="point", how="right")
+
+
+def per_ue_table(
+    faults: pd.DataFrame, ues: pd.DataFrame, points: pd.DataFrame, deadline_s: float
+) -> pd.DataFrame:
+    """Per point, scheme and UE: end-to-end mean / p95 / deadline miss, and UE counters."""
+    ends = faults[faults["stage"] == END_TO_END]
+    latency = ends.groupby(["point", "scheme", "ue"], sort=False)["latency_ms"].agg(
+        end_to_end_mean_ms="mean",
+        end_to_end_p95_ms=lambda x: float(np.quantile(x, 0.95)),
+        deadline_miss_p=lambda x: float(np.mean(x > deadline_s * 1e3)),
+        detected_faults="size",
+    )
+    counters = ues.groupby(["point", "scheme", "ue"], sort=False).agg(
+        distance_m=("distance_m", "mean"),
+        frames_captured=("frames_captured", "mean"),
+        frames_dropped=("frames_dropped", "mean"),
+        faults=("faults", "sum"),
+        undetected=("undetected", "sum"),
+        blocks_served=("blocks_served", "sum"),
+        blocks_in_outage=("blocks_in_outage", "sum"),
+    )
+    table = counters.join(latency, how="left").reset_index()
+    served = table["blocks_served"].where(table["blocks_served"] > 0)
+    table["outage_fraction"] = table["blocks_in_outage"] / served
+    return points.merge(table, on="point", how="right")
+
+
+# -- thresholds under fading -------------------------------------------------------------
+def _crossing_log(bandwidths: np.ndarray, local: np.ndarray, edge: np.ndarray) -> float:
+    """First bandwidth where ``edge - local`` turns <= 0, by linear interpolation on log B."""
+    diff = edge - local
+    if np.all(diff > 0) or np.all(diff <= 0) or np.any(~np.isfinite(diff)):
+        return math.nan
+    for i in range(len(diff) - 1):
+        if diff[i] > 0 >= diff[i + 1]:
+            x0, x1 = math.log10(bandwidths[i]), math.log10(bandwidths[i + 1])
+            frac = diff[i] / (diff[i] - diff[i + 1])
+            return 10 ** (x0 + frac * (x1 - x0))
+    return math.nan
+
+
+def des_thresholds(
+    faults: pd.DataFrame,
+    bandwidth_of_point: dict[int, float],
+    *,
+    statistic: str,
+    bootstrap: int,
+    rng: np.random.Generator,
+    confidence: float = 0.95,
+) -> dict[str, Any]:
+    """B1/B2 where the swept DES curves cross (``statistic`` = ``mean`` or ``p95``), with a
+    bootstrap CI over replications (the same replications are resampled at every point)."""
+    ends = faults[faults["stage"] == END_TO_END]
+    points = sorted(bandwidth_of_point, key=bandwidth_of_point.get)
+    bandwidths = np.array([bandwidth_of_point[p] for p in points])
+    reps = np.sort(ends["replication"].unique())
+    # per (scheme, point, replication): list of end-to-end samples
+    cube: dict[tuple[str, int], dict[int, np.ndarray]] = {}
+    for (scheme, point, rep), frame in ends.groupby(["scheme", "point", "replication"]):
+        cube.setdefault((scheme, point), {})[rep] = frame["latency_ms"].to_numpy()
+
+    def curve(scheme: str, chosen: np.ndarray) -> np.ndarray:
+        out = []
+        for point in points:
+            per_rep = cube.get((scheme, point))
+            if per_rep is None:
+                return np.full(len(points), np.nan)
+            values = np.concatenate([per_rep[r] for r in chosen if r in per_rep])
+            out.append(values.mean() if statistic == "mean" else np.quantile(values, 0.95))
+        return np.asarray(out)
+
+    result: dict[str, Any] = {"statistic": statistic, "replications": len(reps)}
+    for name, local in (("B1", "local_motion"), ("B2", "local_task")):
+        estimate = _crossing_log(bandwidths, curve(local, reps), curve("edge", reps))
+        boots = []
+        if len(reps) >= 2 and math.isfinite(estimate):
+            for _ in range(bootstrap):
+                chosen = rng.choice(reps, size=len(reps), replace=True)
+                boots.append(_crossing_log(bandwidths, curve(local, chosen), curve("edge", chosen)))
+        finite = np.asarray([b for b in boots if math.isfinite(b)])
+        alpha = (1 - confidence) / 2
+        result[f"{name}_hz"] = estimate
+        result[f"{name}_ci_hz"] = (
+            [float(np.quantile(finite, alpha)), float(np.quantile(finite, 1 - alpha))]
+            if len(finite) >= 10
+            else None
+        )
+        result[f"{name}_bootstrap_found"] = len(finite) / bootstrap if boots else None
+    return result
+
+
+def quantile_columns(quantiles: list[float]) -> list[str]:
+    return [f"{quantile_key(q)}_ms" for q in quantiles]
