@@ -26,7 +26,19 @@ class _Parser(argparse.ArgumentParser):
 def _cmd_run(args: argparse.Namespace) -> int:
     from gocfdr_des.runner import run
 
-    result = run(args.scenario, args.out, overrides=args.set, progress=not args.quiet)
+    executor = "dask" if args.dask else args.executor
+    if args.workers is not None and args.workers < 1:
+        raise ScenarioError(f"{args.workers} must be >= 1", path="--workers")
+    result = run(
+        args.scenario,
+        args.out,
+        overrides=args.set,
+        progress=not args.quiet,
+        executor=executor,
+        workers=args.workers,
+        dask_address=args.dask,
+        resume=args.resume,
+    )
     thresholds = result.thresholds
     if not args.quiet:
         print(f"wrote {args.out}/report.md", file=sys.stderr)
@@ -139,6 +151,29 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("scenario")
     p.add_argument("--out", required=True, help="output directory")
     p.add_argument("--quiet", action="store_true", help="no progress bar or summary")
+    p.add_argument(
+        "--executor",
+        choices=["serial", "processes", "dask"],
+        default="processes",
+        help="where sweep points run (default: a local process pool)",
+    )
+    p.add_argument(
+        "--workers",
+        type=int,
+        default=None,
+        help="processes for the local pool (default: one per core)",
+    )
+    p.add_argument(
+        "--dask",
+        metavar="ADDRESS",
+        default=None,
+        help="run on a Dask scheduler, e.g. tcp://host:8786",
+    )
+    p.add_argument(
+        "--resume",
+        action="store_true",
+        help="keep the finished points already in --out and run only the rest",
+    )
     overrides(p)
     p.set_defaults(func=_cmd_run)
 

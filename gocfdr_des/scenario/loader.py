@@ -175,6 +175,15 @@ def load_scenario(path: str | Path, overrides: list[str] | None = None) -> Scena
         )
     for text in overrides or []:
         key, value = parse_override(text)
+        kind, _, swept = key.removeprefix("sweep.").partition(".")
+        if key.startswith("sweep.") and kind in ("grid", "zip") and swept:
+            # sweep keys are dotted names themselves: sweep.grid.<a.b.c>=[...]
+            sweep = raw.setdefault("sweep", {}) or {}
+            raw["sweep"] = sweep
+            if not isinstance(sweep.get(kind) or {}, dict):
+                raise ScenarioError(f"sweep.{kind} is not a mapping", path=f"--set {key}")
+            sweep[kind] = {**(sweep.get(kind) or {}), swept: value}
+            continue
         set_dotted(raw, key, value, path=f"--set {key}")
     base_dir = path.resolve().parent
     spec = validate_spec(raw, base_dir=base_dir, source=str(path))

@@ -14,6 +14,7 @@ class Fault:
     time_s: float
     level: str  # "task" or "motion"
     frame: Frame | None = None
+    claimed_by: Frame | None = None  # the first admitted frame that shows it
 
 
 @dataclass
@@ -44,5 +45,7 @@ class Frame:
         return bool(self.faults)
 
     @property
-    def shows_motion_fault(self) -> bool:
-        return any(f.level == "motion" for f in self.faults)
+    def claims_motion_fault(self) -> bool:
+        """Whether this frame is the first admitted one to show some motion-level fault
+        (the edge queue's priority rule)."""
+        return any(f.level == "motion" and f.claimed_by is self for f in self.faults)

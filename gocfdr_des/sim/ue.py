@@ -89,8 +89,9 @@ class UEPipeline:
         }
         self.camera = camera
         self.admission = admission
-        self.pending: list[Fault] = sorted(faults, key=lambda f: f.time_s)
-        self.faults = list(self.pending)
+        self.faults = sorted(faults, key=lambda f: f.time_s)
+        self._future: deque[Fault] = deque(self.faults)  # not yet occurred
+        self.pending: list[Fault] = []  # occurred, not yet detected
         self.cost_rng = cost_rng
         self.camera_rng = camera_rng
         self.edge_priority = edge_priority
@@ -105,11 +106,13 @@ class UEPipeline:
         self.processed = 0
 
     # -- camera -----------------------------------------------------------------------
-    def _capture_times(self, stop_s: float) -> Generator[float, None, None]:
+    def _captures(self, stop_s: float) -> Generator[tuple[float, list[Fault] | None], None, None]:
+        """Capture times, each with the faults it shows (None: every pending fault)."""
         if self.camera.trigger == "fault":
+            # an event-triggered camera: one frame per fault, showing that fault
             for fault in self.faults:
                 if fault.time_s <= stop_s:
-                    yield fault.time_s
+                    yield fault.time_s, [fault]
             return
         index = 0
         while True:
@@ -118,16 +121,17 @@ class UEPipeline:
                 return
             if self.camera.jitter_s > 0:
                 tick += abs(self.camera_rng.normal(0.0, self.camera.jitter_s))
-            yield tick
+            yield tick, None
             index += 1
 
     def run_camera(self, stop_s: float) -> Generator[simpy.Event, object, None]:
         env = self.env
-        for index, capture_s in enumerate(self._capture_times(stop_s)):
+        for index, (capture_s, shown) in enumerate(self._captures(stop_s)):
             if capture_s > env.now:
                 yield env.timeout(capture_s - env.now)
-            shown = [f for f in self.pending if f.time_s <= capture_s]
-            frame = Frame(self.ue, index, env.now, shown)
+            while self._future and self._future[0].time_s <= capture_s:
+                self.pending.append(self._future.popleft())
+            frame = Frame(self.ue, index, env.now, list(self.pending) if shown is None else shown)
             self.captured += 1
             if self.record_frames:
                 self.frames.append(frame)
@@ -156,6 +160,9 @@ class UEPipeline:
     def _start(self, frame: Frame) -> None:
         self.in_flight += 1
         frame.admitted_s = self.env.now
+        for fault in frame.faults:
+            if fault.claimed_by is None:
+                fault.claimed_by = frame
         self.env.process(self._process(frame))
 
     # -- one frame ------------------------------------------------------------------------
@@ -192,7 +199,7 @@ class UEPipeline:
             device = self.devices[first.location]
             request_s = env.now
             if first.location == "edge":
-                priority = 0 if (self.edge_priority and frame.shows_motion_fault) else 1
+                priority = 0 if (self.edge_priority and frame.claims_motion_fault) else 1
                 grant = device.request(priority=priority)
             else:
                 grant = device.request()

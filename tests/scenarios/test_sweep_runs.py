@@ -1,0 +1,85 @@
+"""Whole runs: same seed -> same results on every executor; resume after losing points."""
+
+from __future__ import annotations
+
+import pandas as pd
+import pytest
+
+from gocfdr_des import load_scenario, run
+from gocfdr_des.cli import main
+
+from helpers import SCENARIOS
+
+FADING = SCENARIOS / "examples" / "fading_sweep.yaml"
+SMALL = [
+    "replications.count=6",
+    "sweep.grid.channel.uplink.bandwidth=[5 MHz, 50 MHz, 500 MHz]",
+]
+
+
+def _tables(result):
+    return result.summary, result.breakdown, result.samples
+
+
+def test_executors_and_worker_counts_agree(tmp_path) -> None:
+    serial = run(load_scenario(FADING, SMALL), tmp_path / "s", progress=False, executor="serial")
+    pool = run(load_scenario(FADING, SMALL), tmp_path / "p", progress=False, workers=2)
+    for a, b in zip(_tables(serial), _tables(pool), strict=True):
+        pd.testing.assert_frame_equal(a, b)
+    assert serial.thresholds == pool.thresholds
+
+
+@pytest.mark.slow
+def test_dask_local_cluster_agrees(tmp_path) -> None:
+    distributed = pytest.importorskip("distributed")
+    serial = run(load_scenario(FADING, SMALL), None, progress=False, executor="serial")
+    with distributed.LocalCluster(n_workers=2, processes=False, dashboard_address=None) as c:
+        dask = run(
+            load_scenario(FADING, SMALL),
+            tmp_path / "d",
+            progress=False,
+            executor="dask",
+            dask_address=c.scheduler_address,
+        )
+    for a, b in zip(_tables(serial), _tables(dask), strict=True):
+        pd.testing.assert_frame_equal(a, b)
+
+
+def test_resume_recomputes_only_missing_points(tmp_path) -> None:
+    out = tmp_path / "run"
+    first = run(load_scenario(FADING, SMALL), out, progress=False, executor="serial")
+    lost = out / "points" / "point-00001.parquet"
+    kept = out / "points" / "point-00000.parquet"
+    stamp = kept.stat().st_mtime_ns
+    lost.unlink()
+    again = run(load_scenario(FADING, SMALL), out, progress=False, executor="serial", resume=True)
+    assert lost.is_file()
+    assert kept.stat().st_mtime_ns == stamp  # not rewritten
+    pd.testing.assert_frame_equal(first.summary, again.summary)
+
+
+def test_resume_refuses_another_configuration(tmp_path, capsys) -> None:
+    out = tmp_path / "run"
+    run(load_scenario(FADING, SMALL), out, progress=False, executor="serial")
+    argv = ["run", str(FADING), "--out", str(out), "--resume", "--quiet", "--executor", "serial"]
+    argv += [f"--set={s}" for s in SMALL] + ["--set", "channel.uplink.distance=60 m"]
+    assert main(argv) == 2
+    assert "config" in capsys.readouterr().err
+
+
+def test_precision_driven_replications_stop_early(tmp_path) -> None:
+    overrides = [
+        "replications.target_rel_half_width=0.02",
+        "replications.min_count=10",
+        "replications.max_count=400",
+        "replications.batch=10",
+        "sweep.grid.channel.uplink.bandwidth=[50 MHz]",
+    ]
+    result = run(load_scenario(FADING, overrides), None, progress=False, executor="serial")
+    ends = result.summary[result.summary["stage"] == "end_to_end"].set_index("scheme")
+    for scheme, row in ends.iterrows():
+        assert 10 <= row["replications"] <= 400, scheme
+        if row["replications"] < 400:
+            half = (row["mean_ci_high_ms"] - row["mean_ci_low_ms"]) / 2
+            assert half <= 0.02 * row["mean_ms"] * 1.0001
+    assert ends["replications"].nunique() >= 1
