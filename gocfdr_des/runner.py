@@ -46,6 +46,8 @@ class RunResult:
     curves: pd.DataFrame
     link_budget: pd.DataFrame
     thresholds: dict[str, Any]
+    online: pd.DataFrame | None = None
+    windows: pd.DataFrame | None = None
     out_dir: Path | None = None
     extra: dict[str, Any] = field(default_factory=dict)
 
@@ -255,7 +257,11 @@ def run(
     )
     per_ue = aggregate.per_ue_table(faults, ues, points, stats.deadline_s)
     groups, curve_rows = _analytic_thresholds(scenario)
-    _des_thresholds(scenario, faults, groups)
+    online = None
+    if spec.online is not None:
+        online = aggregate.online_table(faults, kinds["window"], points, stats.confidence)
+    else:
+        _des_thresholds(scenario, faults, groups)
     thresholds = {k: v for k, v in groups[0].items() if k not in ("group", "overrides", "points")}
     thresholds["groups"] = groups
     budgets = []
@@ -273,6 +279,8 @@ def run(
         curves=pd.DataFrame(curve_rows),
         link_budget=points.merge(budget_table, on="point"),
         thresholds=thresholds,
+        online=online,
+        windows=kinds["window"],
     )
     if out_dir is not None:
         manifest["finished_utc"] = datetime.now(UTC).isoformat(timespec="seconds")
@@ -293,6 +301,9 @@ def _write(scenario: Scenario, result: RunResult, out_dir: Path, manifest: dict)
     runs.write_table(store.CURVES_CSV, result.curves)
     runs.write_table(store.LINK_BUDGET_CSV, result.link_budget)
     result.samples.to_parquet(out_dir / SAMPLES_PARQUET, index=False)
+    if result.online is not None:
+        runs.write_table(store.ONLINE_CSV, result.online)
+        runs.write_table(store.WINDOWS_CSV, result.windows)
     runs.write_json(store.THRESHOLDS_JSON, result.thresholds)
     runs.write_json(store.SCENARIO_JSON, scenario.spec.model_dump(mode="json", by_alias=True))
     reference = scenario.spec.report.reference

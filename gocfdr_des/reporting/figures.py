@@ -181,3 +181,52 @@ def deadline_miss_vs_bandwidth(summary: pd.DataFrame, path: Path, title: str) ->
     fig.savefig(path)
     plt.close(fig)
     return True
+
+
+def online_timeline(
+    windows: pd.DataFrame, threshold_hz: float | None, path: Path, title: str
+) -> None:
+    """Replication 0: true and estimated bandwidth, and the scheme each policy chose."""
+    first = windows[(windows["replication"] == 0) & (windows["point"] == windows["point"].min())]
+    fig, (ax, ax2) = plt.subplots(
+        2, 1, figsize=(7.5, 4.8), dpi=150, sharex=True, gridspec_kw={"height_ratios": [3, 1.3]}
+    )
+    oracle = first[first["scheme"] == "oracle"]
+    adaptive = first[first["scheme"] == "adaptive"]
+    ax.step(
+        oracle["time_s"],
+        oracle["true_bandwidth_hz"] / 1e6,
+        where="post",
+        color="k",
+        lw=1.5,
+        label="true bandwidth",
+    )
+    ax.plot(
+        adaptive["time_s"],
+        adaptive["estimated_bandwidth_hz"] / 1e6,
+        "o-",
+        ms=2.5,
+        lw=1,
+        color="#c0392b",
+        label="EWMA estimate (adaptive)",
+    )
+    if threshold_hz is not None and math.isfinite(threshold_hz):
+        ax.axhline(threshold_hz / 1e6, color="#1f4e9c", ls="--", lw=1, label="threshold")
+    ax.set_yscale("log")
+    ax.set_ylabel("Bandwidth (MHz)")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=7)
+    ax.set_title(title, fontsize=10)
+    for offset, (policy, frame) in enumerate((("oracle", oracle), ("adaptive", adaptive))):
+        is_edge = (frame["chosen_scheme"] == "edge").astype(float) + offset * 1.5
+        ax2.step(frame["time_s"], is_edge, where="post", label=policy)
+    ax2.set_yticks(
+        [0, 1, 1.5, 2.5],
+        ["oracle: local", "oracle: edge", "adaptive: local", "adaptive: edge"],
+        fontsize=7,
+    )
+    ax2.set_xlabel("Time (s)")
+    ax2.grid(True, alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)

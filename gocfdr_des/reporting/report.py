@@ -11,6 +11,7 @@ from gocfdr_des.reporting.figures import (
     deadline_miss_vs_bandwidth,
     latency_cdf,
     latency_vs_bandwidth,
+    online_timeline,
 )
 from gocfdr_des.reporting.tables import (
     breakdown_latex,
@@ -26,6 +27,7 @@ from gocfdr_des.stages import END_TO_END_STAGE
 FIGURE_PNG = "detection_latency_vs_bandwidth.png"
 CDF_PNG = "detection_latency_cdf.png"
 DEADLINE_PNG = "deadline_miss_vs_bandwidth.png"
+ONLINE_PNG = "online_timeline.png"
 REPORT_MD = "report.md"
 BREAKDOWN_MD = "breakdown.md"
 BREAKDOWN_TEX = "breakdown.tex"
@@ -263,6 +265,34 @@ def _per_ue_table(per_ue: pd.DataFrame) -> str:
     return markdown_table(header, rows)
 
 
+def _online_section(online: pd.DataFrame) -> str:
+    rows = []
+    for r in online.to_dict("records"):
+        rows.append(
+            [
+                format_hz(r["bandwidth_hz"]),
+                r["policy"],
+                str(int(r["replications"])),
+                str(int(r["faults"])),
+                f"{r['mean_ms']:.4g}{_ci(r['mean_ci_low_ms'], r['mean_ci_high_ms'])}",
+                f"{r['p95_ms']:.4g}",
+                f"{r['extra_vs_oracle_ms']:+.4g}{_ci(r['extra_ci_low_ms'], r['extra_ci_high_ms'])}",
+                f"{r['switches_per_replication']:.3g}",
+            ]
+        )
+    header = [
+        "Start bandwidth",
+        "Policy",
+        "Replications",
+        "Faults",
+        "Mean (ms) [95 % CI]",
+        "p95 (ms)",
+        "Extra vs oracle (ms) [95 % CI]",
+        "Switches / replication",
+    ]
+    return markdown_table(header, rows)
+
+
 def write_reports(out_dir: str | Path) -> Path:
     """Write breakdown.md/.tex, comparison.csv, the figure and report.md into ``out_dir``."""
     runs = store.RunStore(out_dir)
@@ -329,6 +359,25 @@ def write_reports(out_dir: str | Path) -> Path:
         sections.append(f"![detection latency CDF]({CDF_PNG})\n")
     if has_deadline:
         sections.append(f"![deadline-miss probability]({DEADLINE_PNG})\n")
+    if runs.exists(store.ONLINE_CSV):
+        online = runs.table(store.ONLINE_CSV)
+        windows = runs.table(store.WINDOWS_CSV)
+        level = runs.json(store.SCENARIO_JSON)["online"]["fault_level"]
+        threshold = thresholds.get("B1_hz" if level == "motion" else "B2_hz")
+        online_timeline(
+            windows,
+            threshold,
+            runs.path(ONLINE_PNG),
+            f"{name}: online adaptive offloading (replication 0)",
+        )
+        sections += [
+            "## Online adaptive offloading\n",
+            "Algorithm 1 re-run every decision window on an EWMA bandwidth estimate "
+            "(adaptive) or on the true bandwidth (oracle); fixed policies never switch. "
+            "Extra latency is paired fault by fault against the oracle.\n",
+            _online_section(online) + "\n",
+            f"![online timeline]({ONLINE_PNG})\n",
+        ]
     if per_ue["ue"].nunique() > 1:
         sections += ["## Per-UE results\n", _per_ue_table(per_ue) + "\n"]
     sections += ["## Frames\n", _frames_table(breakdown) + "\n"]

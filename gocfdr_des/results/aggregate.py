@@ -23,7 +23,7 @@ KEY_COLUMNS = ["point", "scheme", "stage"]
 def split_kinds(rows: pd.DataFrame) -> dict[str, pd.DataFrame]:
     """``fault``, ``ue``, ``trace`` and ``frame`` rows, each with only its own columns."""
     out = {}
-    for kind in ("fault", "ue", "trace", "frame"):
+    for kind in ("fault", "ue", "trace", "frame", "window"):
         part = rows[rows["kind"] == kind] if len(rows) else rows
         out[kind] = part.dropna(axis=1, how="all").drop(columns="kind", errors="ignore")
         out[kind] = out[kind].reset_index(drop=True)
@@ -216,3 +216,42 @@ def des_thresholds(
 
 def quantile_columns(quantiles: list[float]) -> list[str]:
     return [f"{quantile_key(q)}_ms" for q in quantiles]
+
+
+def online_table(
+    faults: pd.DataFrame, windows: pd.DataFrame, points: pd.DataFrame, confidence: float
+) -> pd.DataFrame:
+    """Per point and policy: latency, extra latency against the oracle (paired by fault) and
+    scheme switches per replication."""
+    ends = faults[faults["stage"] == END_TO_END]
+    key = ["point", "replication", "ue", "fault"]
+    oracle = ends[ends["scheme"] == "oracle"].set_index(key)["latency_ms"]
+    rows = []
+    for (point, policy), frame in ends.groupby(["point", "scheme"], sort=False):
+        paired = frame.set_index(key)["latency_ms"] - oracle.reindex(frame.set_index(key).index)
+        paired = paired.dropna()
+        extra = mean_ci(paired.to_numpy(), confidence) if len(paired) else None
+        w = windows[(windows["point"] == point) & (windows["scheme"] == policy)]
+        switches = w.groupby("replication")["switches"].first()
+        latency = (
+            mean_ci(_rep_means(frame) * 1e3, confidence)
+            if frame["replication"].nunique() > 1
+            else None
+        )
+        rows.append(
+            {
+                "point": point,
+                "policy": policy,
+                "replications": frame["replication"].nunique(),
+                "faults": len(frame),
+                "mean_ms": frame["latency_ms"].mean(),
+                "mean_ci_low_ms": latency.low if latency else math.nan,
+                "mean_ci_high_ms": latency.high if latency else math.nan,
+                "p95_ms": float(np.quantile(frame["latency_ms"], 0.95)),
+                "extra_vs_oracle_ms": extra.mean if extra else math.nan,
+                "extra_ci_low_ms": extra.low if extra else math.nan,
+                "extra_ci_high_ms": extra.high if extra else math.nan,
+                "switches_per_replication": float(switches.mean()) if len(switches) else math.nan,
+            }
+        )
+    return points.merge(pd.DataFrame(rows), on="point", how="right")

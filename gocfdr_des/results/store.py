@@ -17,6 +17,8 @@ import pandas as pd
 BREAKDOWN_CSV = "breakdown.csv"
 SUMMARY_CSV = "summary.csv"
 PER_UE_CSV = "per_ue.csv"
+ONLINE_CSV = "online.csv"
+WINDOWS_CSV = "online_windows.csv"
 TRACE_CSV = "trace.csv"
 FRAMES_CSV = "frames.csv"
 CURVES_CSV = "curves.csv"

@@ -382,6 +382,17 @@ class StatisticsConfig(StrictModel):
         return values
 
 
+class OnlineConfig(StrictModel):
+    """Online Algorithm 1: the scheme for one fault level is re-chosen every decision window
+    from the bandwidth estimated from recent transfers, against an oracle that knows it."""
+
+    fault_level: Literal["task", "motion"] = "motion"
+    window_s: DurationS = Field(1.0, alias="window", gt=0)
+    ewma_alpha: float = Field(0.3, gt=0, le=1, description="weight of the newest measurement")
+    probe_bytes: int = Field(1500, ge=1, description="status message sent every window")
+    initial: Literal["local", "edge"] = "local"
+
+
 class ThresholdsConfig(StrictModel):
     """B1/B2 root finding (Sec. IV-C) over a bracketing bandwidth range."""
 
@@ -431,6 +442,7 @@ class ScenarioSpec(StrictModel):
     replications: ReplicationsConfig = ReplicationsConfig()
     statistics: StatisticsConfig = StatisticsConfig()
     thresholds: ThresholdsConfig = ThresholdsConfig()
+    online: OnlineConfig | None = None
     report: ReportConfig = ReportConfig()
     sweep: SweepConfig = SweepConfig()
 

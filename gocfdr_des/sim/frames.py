@@ -39,6 +39,7 @@ class Frame:
     done_s: float | None = None
     dropped: bool = False
     steps: list[StepTiming] = field(default_factory=list)
+    scheme: str | None = None
 
     @property
     def shows_fault(self) -> bool:

@@ -81,6 +81,8 @@ class UEPipeline:
         self.env = env
         self.ue = ue
         self.groups = _group_steps(steps)
+        self.scheme: str | None = None
+        self.on_transfer: Callable[[float, float], None] | None = None
         self.link = link
         self.radio = radio
         self.devices: dict[str, simpy.Resource] = {
@@ -104,6 +106,11 @@ class UEPipeline:
         self.captured = 0
         self.dropped = 0
         self.processed = 0
+
+    def use_steps(self, scheme: str, steps: list[CostedStep]) -> None:
+        """Switch the pipeline (frames admitted from now on use ``steps``)."""
+        self.scheme = scheme
+        self.groups = _group_steps(steps)
 
     # -- camera -----------------------------------------------------------------------
     def _captures(self, stop_s: float) -> Generator[tuple[float, list[Fault] | None], None, None]:
@@ -175,7 +182,8 @@ class UEPipeline:
     def _process(self, frame: Frame) -> Generator[simpy.Event, object, None]:
         env = self.env
         shows_fault = frame.shows_fault or self.every_frame_faulty
-        for group in self.groups:
+        frame.scheme = self.scheme
+        for group in self.groups:  # the steps in force when the frame was admitted
             steps = [c for c in group if shows_fault or c.step.when == "always"]
             if not steps:
                 continue
@@ -183,6 +191,8 @@ class UEPipeline:
             if first.is_transfer:
                 costed = steps[0]
                 record = yield from self.link.transfer(self.radio, costed.payload_bytes or 0)
+                if self.on_transfer is not None and record.end_s > record.request_s:
+                    self.on_transfer(record.payload_bytes, record.end_s - record.request_s)
                 frame.steps.append(
                     StepTiming(
                         first.stage,

@@ -161,9 +161,38 @@ def _replication_counts(spec: ScenarioSpec):
         done += step
 
 
+def _online_rows(payload: PointPayload) -> list[dict]:
+    """Online Algorithm 1: every policy in every replication (scheme column = policy)."""
+    from gocfdr_des.sim.online import POLICIES, run_online
+
+    spec = payload.spec
+    rows: list[dict] = []
+    for policy in POLICIES:
+        for replication in range(spec.replications.count):
+            base = {"point": payload.index, "scheme": policy, "replication": replication}
+            online = run_online(spec, policy, replication)
+            rows.extend(_fault_rows(online.cell, base, {}))
+            rows.extend(_ue_rows(online.cell, base))
+            rows.extend(
+                {
+                    **base,
+                    "kind": "window",
+                    "time_s": w.time_s,
+                    "true_bandwidth_hz": w.true_bandwidth_hz,
+                    "estimated_bandwidth_hz": w.estimated_bandwidth_hz,
+                    "chosen_scheme": w.scheme,
+                    "switches": online.switches,
+                }
+                for w in online.windows
+            )
+    return rows
+
+
 def simulate_point(payload: PointPayload) -> pd.DataFrame:
     """Run all schemes and replications of one sweep point."""
     spec = payload.spec
+    if spec.online is not None:
+        return pd.DataFrame(_online_rows(payload))
     model = DetectionModel(spec)
     rows: list[dict] = []
     reps_cfg = spec.replications

@@ -26,6 +26,11 @@ def test_des_equals_analytic_when_fault_meets_idle_capture(path) -> None:
         "camera.first_capture=0 s",
         "camera.random_phase=false",
         "channel.uplink.fading.mode=mean",
+        "channel.uplink.bandwidth_profile=null",
+        "cell.faults.process=single",
+        "cell.ues=1",
+        "cell.placement=null",
+        "cell.distances=null",
     ]
     for point in load_scenario(path, meet).points:
         for scheme in point.spec.schemes:
