@@ -24,9 +24,12 @@ from gocfdr_des.sim.engine import simulate_throughput
 SCHEME = "local_motion"
 
 
+def _scenarios_dir() -> Path:
+    return Path(str(resources.files("gocfdr_des"))).parent / "scenarios"
+
+
 def _scenario_path() -> Path:
-    here = Path(str(resources.files("gocfdr_des"))).parent
-    return here / "scenarios" / "paper" / "table2_rgbd.yaml"
+    return _scenarios_dir() / "paper" / "table2_rgbd.yaml"
 
 
 def bare_simpy_frames(
@@ -98,3 +101,29 @@ def run_benchmark(simulated_s: float = 2000.0, repeats: int = 3) -> str:
             f"ratio DES / bare = {des_fps / bare_fps:.3f} (target >= 0.5)",
         ]
     )
+
+
+SWEEP_OVERRIDES = [
+    "replications.count=200",
+    "sweep.grid.channel.uplink.bandwidth={logspace: {start: 5 MHz, stop: 1 GHz, num: 16}}",
+]
+
+
+def run_all_benchmarks(simulated_s: float, repeats: int, large: bool) -> str:
+    """Every benchmark of BENCHMARKS.md, each ratio measured side by side."""
+    from gocfdr_des import bench_cell
+
+    parts = [
+        run_benchmark(simulated_s=simulated_s, repeats=repeats),
+        bench_cell.cell_benchmark(
+            _scenarios_dir() / "examples" / "factory_cell.yaml", repeats=repeats
+        ),
+        bench_cell.sweep_speedup_benchmark(
+            _scenarios_dir() / "examples" / "fading_sweep.yaml", SWEEP_OVERRIDES
+        ),
+    ]
+    if large:
+        parts.append(
+            bench_cell.large_sweep_benchmark(_scenarios_dir() / "bench" / "fading_100x1000.yaml")
+        )
+    return "\n\n".join(parts)

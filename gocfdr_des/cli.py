@@ -127,9 +127,9 @@ def _cmd_report(args: argparse.Namespace) -> int:
 
 
 def _cmd_bench(args: argparse.Namespace) -> int:
-    from gocfdr_des.bench import run_benchmark
+    from gocfdr_des.bench import run_all_benchmarks
 
-    print(run_benchmark(simulated_s=args.simulated_s, repeats=args.repeats))
+    print(run_all_benchmarks(args.simulated_s, args.repeats, args.large))
     return EXIT_OK
 
 
@@ -204,9 +204,14 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("dir")
     p.set_defaults(func=_cmd_report)
 
-    p = sub.add_parser("bench", help="DES throughput against a bare SimPy model")
+    p = sub.add_parser("bench", help="throughput benchmarks (DES against bare SimPy, sweeps)")
     p.add_argument("--simulated-s", type=float, default=2000.0)
     p.add_argument("--repeats", type=int, default=3)
+    p.add_argument(
+        "--large",
+        action="store_true",
+        help="also time the 100-point x 1000-replication fading sweep (minutes)",
+    )
     p.set_defaults(func=_cmd_bench)
     return parser
 

@@ -229,7 +229,7 @@ def run(
         for p in scenario.points
     ]
     chosen = executor
-    if executor == "processes" and (len(tasks) == 1 or workers == 1):
+    if executor == "processes" and len(tasks) == 1:
         chosen = "serial"
     frames = run_tasks(
         tasks,

@@ -210,7 +210,7 @@ class SharedLink:
         if first is None:
             return
         touched = int(np.searchsorted(edges, until_s, side="left"))  # blocks begun before until
-        touched = max(1, min(touched, rates.shape[1]))
+        touched = max(1, min(touched, len(rates[0])))
         for item, row in zip(serving, rates, strict=True):
             radio = item.radio
             if radio.gains is None:
@@ -220,9 +220,91 @@ class SharedLink:
                 if block > radio.last_block:
                     radio.last_block = block
                     radio.blocks_served += 1
-                    radio.blocks_in_outage += bool(row[j] == 0.0)
+                    radio.blocks_in_outage += row[j] == 0.0
 
     # -- the fluid server ----------------------------------------------------------------
+    def _static_step(self, serving: list[_Active], now: float) -> tuple[list[float], float]:
+        """Constant rates (no fading) until the next completion or bandwidth change."""
+        n = len(serving)
+        bandwidth_hz = self.bandwidth.value_at(now)
+        if self.access == "ofdma":
+            share_hz, time_share = bandwidth_hz / n, 1.0
+        else:
+            share_hz, time_share = bandwidth_hz, 1.0 / n
+        rates = []
+        for item in serving:
+            radio = item.radio
+            spectral = math.log1p(radio.snr_1hz_linear * radio.budget.fading.mean / share_hz) / _LN2
+            if self.rate_mode == "fixed":
+                spectral = self.target_se if spectral >= self.target_se else 0.0
+            rates.append(time_share * share_hz * spectral)
+        end_s = self.bandwidth.next_change_s(now)
+        for item, rate in zip(serving, rates, strict=True):
+            if rate > 0:
+                end_s = min(end_s, now + item.remaining_bits / rate)
+        return rates, end_s
+
+    def _fading_step(
+        self, serving: list[_Active], now: float, max_blocks: int = 24
+    ) -> tuple[list[float], list[list[float]], int, float, list[float]] | None:
+        """Pure-Python epoch for the common short case: scan blocks until the first transfer
+        ends. Returns ``(edges, rates per transfer per block, first block, end, finish
+        times)``, or None when ``max_blocks`` reach no event (the vectorised epoch takes
+        over)."""
+        n = len(serving)
+        bandwidth_hz = self.bandwidth.value_at(now)
+        t_change = self.bandwidth.next_change_s(now)
+        if self.access == "ofdma":
+            share_hz, time_share = bandwidth_hz / n, 1.0
+        else:
+            share_hz, time_share = bandwidth_hz, 1.0 / n
+        reference = next(a.radio.gains for a in serving if a.radio.gains is not None)
+        coherence_s = reference.coherence_s
+        first = reference.block_index(now)
+        scale = [a.radio.snr_1hz_linear / share_hz for a in serving]
+        gains = [
+            a.radio.gains.gains(first, max_blocks).tolist() if a.radio.gains is not None else None
+            for a in serving
+        ]
+        finish = [math.inf] * n
+        left = [a.remaining_bits for a in serving]
+        edges = [now]
+        rates: list[list[float]] = [[] for _ in serving]
+        end_s = math.inf
+        fixed = self.rate_mode == "fixed"
+        for j in range(max_blocks):
+            start = edges[-1]
+            stop = min((first + j + 1) * coherence_s, t_change)
+            for i, item in enumerate(serving):
+                g = gains[i][j] if gains[i] is not None else item.radio.budget.fading.mean
+                spectral = math.log1p(scale[i] * g) / _LN2
+                if fixed:
+                    spectral = self.target_se if spectral >= self.target_se else 0.0
+                rate = time_share * share_hz * spectral
+                rates[i].append(rate)
+                if rate > 0 and left[i] <= rate * (stop - start):
+                    finish[i] = start + left[i] / rate
+                    end_s = min(end_s, finish[i])
+                left[i] -= rate * (stop - start)
+            edges.append(stop)
+            if end_s < math.inf or stop >= t_change:
+                return edges, rates, first, min(end_s, stop), finish
+        return None
+
+    @staticmethod
+    def _python_delivered(
+        edges: list[float], rates: list[list[float]], until_s: float
+    ) -> list[float]:
+        out = []
+        for row in rates:
+            bits = 0.0
+            for j, rate in enumerate(row):
+                if edges[j] >= until_s:
+                    break
+                bits += rate * (min(edges[j + 1], until_s) - edges[j])
+            out.append(bits)
+        return out
+
     def _serve(self) -> Generator[simpy.Event, object, None]:
         env = self.env
         while True:
@@ -231,18 +313,35 @@ class SharedLink:
                 yield self._wake
             now = env.now
             self._wake = env.event()
-            edges, rates, first = self._epoch(now)
             serving = list(self._active)
-            remaining = np.array([a.remaining_bits for a in serving])
-            finish = self._finish_times(edges, rates, remaining)
-            end_s = min(float(finish.min()), float(edges[-1]))
-            if not math.isfinite(end_s):
-                raise RuntimeError(f"link {self.name}: no transfer can progress (all rates zero)")
-            timer = env.timeout(max(end_s - now, 0.0))
-            yield timer | self._wake
+            if all(item.radio.gains is None for item in serving):
+                rates, end_s = self._static_step(serving, now)
+                if not math.isfinite(end_s):
+                    raise RuntimeError(f"link {self.name}: no transfer can progress")
+                yield env.timeout(max(end_s - now, 0.0)) | self._wake
+                elapsed = env.now - now
+                delivered = [rate * elapsed for rate in rates]
+                finish = [
+                    now + item.remaining_bits / rate if rate > 0 else math.inf
+                    for item, rate in zip(serving, rates, strict=True)
+                ]
+            elif (quick := self._fading_step(serving, now)) is not None:
+                edges_list, rate_rows, first_block, end_s, finish = quick
+                yield env.timeout(max(end_s - now, 0.0)) | self._wake
+                self._count_blocks(serving, edges_list, rate_rows, first_block, env.now)
+                delivered = self._python_delivered(edges_list, rate_rows, env.now)
+            else:
+                edges, matrix, first = self._epoch(now)
+                remaining = np.array([a.remaining_bits for a in serving])
+                finish_array = self._finish_times(edges, matrix, remaining)
+                end_s = min(float(finish_array.min()), float(edges[-1]))
+                if not math.isfinite(end_s):
+                    raise RuntimeError(f"link {self.name}: no transfer can progress")
+                yield env.timeout(max(end_s - now, 0.0)) | self._wake
+                self._count_blocks(serving, edges, matrix, first, env.now)
+                delivered = self._delivered_bits(edges, matrix, env.now).tolist()
+                finish = finish_array.tolist()
             reached = env.now
-            self._count_blocks(serving, edges, rates, first, reached)
-            delivered = self._delivered_bits(edges, rates, reached)
             arrived = self._active[len(serving) :]
             still = []
             for item, t_finish, bits in zip(serving, finish, delivered, strict=True):

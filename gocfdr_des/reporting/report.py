@@ -246,7 +246,7 @@ def _per_ue_table(per_ue: pd.DataFrame) -> str:
                 f"{r['end_to_end_mean_ms']:.4g}",
                 f"{r['end_to_end_p95_ms']:.4g}",
                 f"{r['deadline_miss_p']:.3f}",
-                f"{outage:.3f}" if isinstance(outage, float) and math.isfinite(outage) else "",
+                f"{float(outage):.3f}" if pd.notna(outage) else "",
                 f"{r['frames_dropped']:.4g}",
             ]
         )
@@ -259,7 +259,7 @@ def _per_ue_table(per_ue: pd.DataFrame) -> str:
         "Mean (ms)",
         "p95 (ms)",
         "P(miss)",
-        "Outage blocks",
+        "Outage fraction",
         "Dropped frames (mean)",
     ]
     return markdown_table(header, rows)

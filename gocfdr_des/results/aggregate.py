@@ -135,6 +135,7 @@ def per_ue_table(
         deadline_miss_p=lambda x: float(np.mean(x > deadline_s * 1e3)),
         detected_faults="size",
     )
+    replications = ues.groupby(["point", "scheme", "ue"], sort=False)["replication"].nunique()
     counters = ues.groupby(["point", "scheme", "ue"], sort=False).agg(
         distance_m=("distance_m", "mean"),
         frames_captured=("frames_captured", "mean"),
@@ -144,7 +145,8 @@ def per_ue_table(
         blocks_served=("blocks_served", "sum"),
         blocks_in_outage=("blocks_in_outage", "sum"),
     )
-    table = counters.join(latency, how="left").reset_index()
+    table = counters.join(latency, how="left").join(replications.rename("replications"))
+    table = table.reset_index()
     served = table["blocks_served"].where(table["blocks_served"] > 0)
     table["outage_fraction"] = table["blocks_in_outage"] / served
     return points.merge(table, on="point", how="right")
@@ -179,20 +181,38 @@ def des_thresholds(
     points = sorted(bandwidth_of_point, key=bandwidth_of_point.get)
     bandwidths = np.array([bandwidth_of_point[p] for p in points])
     reps = np.sort(ends["replication"].unique())
-    # per (scheme, point, replication): list of end-to-end samples
-    cube: dict[tuple[str, int], dict[int, np.ndarray]] = {}
-    for (scheme, point, rep), frame in ends.groupby(["scheme", "point", "replication"]):
-        cube.setdefault((scheme, point), {})[rep] = frame["latency_ms"].to_numpy()
+    one_per_rep = bool((ends.groupby(["scheme", "point", "replication"]).size() == 1).all())
+    if one_per_rep:
+        # one fault per replication: a (point x replication) matrix per scheme, vectorised
+        matrices = {
+            scheme: frame.pivot(index="point", columns="replication", values="latency_ms")
+            .reindex(index=points, columns=reps)
+            .to_numpy()
+            for scheme, frame in ends.groupby("scheme")
+        }
 
-    def curve(scheme: str, chosen: np.ndarray) -> np.ndarray:
-        out = []
-        for point in points:
-            per_rep = cube.get((scheme, point))
-            if per_rep is None:
+        def curve(scheme: str, chosen: np.ndarray) -> np.ndarray:
+            matrix = matrices.get(scheme)
+            if matrix is None:
                 return np.full(len(points), np.nan)
-            values = np.concatenate([per_rep[r] for r in chosen if r in per_rep])
-            out.append(values.mean() if statistic == "mean" else np.quantile(values, 0.95))
-        return np.asarray(out)
+            columns = np.searchsorted(reps, chosen)
+            sub = matrix[:, columns]
+            return sub.mean(axis=1) if statistic == "mean" else np.quantile(sub, 0.95, axis=1)
+
+    else:
+        cube: dict[tuple[str, int], dict[int, np.ndarray]] = {}
+        for (scheme, point, rep), frame in ends.groupby(["scheme", "point", "replication"]):
+            cube.setdefault((scheme, point), {})[rep] = frame["latency_ms"].to_numpy()
+
+        def curve(scheme: str, chosen: np.ndarray) -> np.ndarray:
+            out = []
+            for point in points:
+                per_rep = cube.get((scheme, point))
+                if per_rep is None:
+                    return np.full(len(points), np.nan)
+                values = np.concatenate([per_rep[r] for r in chosen if r in per_rep])
+                out.append(values.mean() if statistic == "mean" else np.quantile(values, 0.95))
+            return np.asarray(out)
 
     result: dict[str, Any] = {"statistic": statistic, "replications": len(reps)}
     for name, local in (("B1", "local_motion"), ("B2", "local_task")):

@@ -111,7 +111,12 @@ def _import_distributed() -> ModuleType:
 def _mp_context() -> multiprocessing.context.BaseContext:
     """A start method that is safe with threads in the parent (never plain ``fork``)."""
     methods = multiprocessing.get_all_start_methods()
-    return multiprocessing.get_context("forkserver" if "forkserver" in methods else "spawn")
+    if "forkserver" in methods:
+        context = multiprocessing.get_context("forkserver")
+        # workers fork from a server that has imported the simulator once
+        context.set_forkserver_preload(["gocfdr_des.sweep.point"])
+        return context
+    return multiprocessing.get_context("spawn")
 
 
 def _run_serial(pending: Sequence[tuple[int, Task]], fn: PointFn) -> Completed:

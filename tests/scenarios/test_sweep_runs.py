@@ -83,3 +83,62 @@ def test_precision_driven_replications_stop_early(tmp_path) -> None:
             half = (row["mean_ci_high_ms"] - row["mean_ci_low_ms"]) / 2
             assert half <= 0.02 * row["mean_ms"] * 1.0001
     assert ends["replications"].nunique() >= 1
+
+
+@pytest.mark.slow
+def test_killed_cli_sweep_resumes_to_the_uninterrupted_result(tmp_path) -> None:
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    sets = [
+        "--set=replications.count=30",
+        "--set=sweep.grid.channel.uplink.bandwidth={logspace: {start: 5 MHz, stop: 1 GHz, num: 12}}",
+    ]
+    out = tmp_path / "killed"
+    argv = [
+        sys.executable,
+        "-m",
+        "gocfdr_des",
+        "run",
+        str(FADING),
+        "--out",
+        str(out),
+        "--quiet",
+        "--executor",
+        "serial",
+        *sets,
+    ]
+    proc = subprocess.Popen(argv, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    deadline = time.monotonic() + 120
+    points = out / "points"
+    while time.monotonic() < deadline and len(list(points.glob("*.parquet"))) < 3:
+        time.sleep(0.05)
+    proc.send_signal(signal.SIGKILL)
+    proc.wait()
+    finished = sorted(points.glob("*.parquet"))
+    assert 3 <= len(finished) < 12, "the sweep should have been killed part-way"
+    assert (
+        main(
+            [
+                "run",
+                str(FADING),
+                "--out",
+                str(out),
+                "--quiet",
+                "--executor",
+                "serial",
+                "--resume",
+                *sets,
+            ]
+        )
+        == 0
+    )
+    fresh = tmp_path / "fresh"
+    assert (
+        main(["run", str(FADING), "--out", str(fresh), "--quiet", "--executor", "serial", *sets])
+        == 0
+    )
+    for name in ("summary.csv", "breakdown.csv", "thresholds.json"):
+        assert (out / name).read_text() == (fresh / name).read_text(), name

@@ -27,6 +27,7 @@ def test_des_equals_analytic_when_fault_meets_idle_capture(path) -> None:
         "camera.random_phase=false",
         "channel.uplink.fading.mode=mean",
         "channel.uplink.bandwidth_profile=null",
+        "channel.uplink.shadowing=false",
         "cell.faults.process=single",
         "cell.ues=1",
         "cell.placement=null",

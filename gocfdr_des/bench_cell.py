@@ -1,0 +1,188 @@
+"""Benchmarks of the fading multi-UE cell and of sweep parallelism (``gocfdr bench``).
+
+- Cell: the shipped ``factory_cell`` scenario's 8 UEs running ``local_motion`` with every
+  frame on the fault path (4 UE stages, then a 0.49 MB edge-point upload over the shared,
+  block-fading uplink), against a bare SimPy model of the same shape: 8 cameras with
+  skip-while-busy admission, 8 UE resources, and a shared radio written the plain way, one
+  FIFO transfer at a time with one ``timeout`` per coherence block. Events are counted
+  from SimPy's event-id counter.
+- Sweep: the same sweep with 1 worker and with 2 workers (processes), side by side.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Generator
+from pathlib import Path
+
+import numpy as np
+import simpy
+
+from gocfdr_des.channel.budget import LinkBudget
+from gocfdr_des.detection import DetectionModel, link_budget
+from gocfdr_des.rng import stream
+from gocfdr_des.scenario.loader import load_scenario
+from gocfdr_des.sim.cell import build_cell, ue_distances_m
+
+SCHEME = "local_motion"
+
+
+def _events(env: simpy.Environment) -> int:
+    return next(env._eid)  # SimPy numbers every scheduled event
+
+
+def des_cell(spec, duration_s: float) -> tuple[int, int]:
+    cell = build_cell(
+        spec,
+        SCHEME,
+        0,
+        record_frames=False,
+        faults_enabled=False,
+        camera_stop_s=duration_s,
+        every_frame_faulty=True,
+    )
+    cell.env.run(until=duration_s)
+    return _events(cell.env), sum(p.processed for p in cell.ues)
+
+
+def bare_cell(spec, duration_s: float) -> tuple[int, int]:
+    """Plain SimPy: per-block timeouts on a FIFO radio, 4 stages in one hold per frame."""
+    env = simpy.Environment()
+    model = DetectionModel(spec)
+    steps = model.costed_steps(SCHEME)
+    stage_costs = [c.duration_s for c in steps if not c.step.is_transfer]
+    payload_bits = 8.0 * next(c.payload_bytes for c in steps if c.step.is_transfer)
+    uplink = spec.channel.uplink
+    coherence_s = uplink.fading.coherence_time_s
+    bandwidth_hz = uplink.bandwidth_hz
+    radio = simpy.Resource(env, capacity=1)
+    period_s = 1.0 / spec.camera.fps_hz
+    done = [0]
+    distances = ue_distances_m(spec, 0)
+
+    def ue_process(ue: int) -> None:
+        budget: LinkBudget = link_budget(uplink.model_copy(update={"distance_m": distances[ue]}))
+        snr = budget.snr_linear(bandwidth_hz)
+        gains = stream(spec.seed, "bench", ue).exponential(1.0, size=1_000_000)
+        device = simpy.Resource(env, capacity=1)
+        busy = [False]
+
+        def frame() -> Generator[simpy.Event, object, None]:
+            with device.request() as grant:
+                yield grant
+                for cost in stage_costs:
+                    yield env.timeout(cost)
+            with radio.request() as grant:
+                yield grant
+                left = payload_bits
+                while left > 0:
+                    block = int(env.now / coherence_s + 1e-9)
+                    rate = bandwidth_hz * math.log2(1 + snr * gains[block])
+                    block_left_s = (block + 1) * coherence_s - env.now
+                    if left / rate <= block_left_s:
+                        yield env.timeout(left / rate)
+                        break
+                    yield env.timeout(block_left_s)
+                    left -= rate * block_left_s
+            busy[0] = False
+            done[0] += 1
+
+        def camera() -> Generator[simpy.Event, object, None]:
+            phase = stream(spec.seed, "bench-phase", ue).uniform(0, period_s)
+            index = 0
+            while True:
+                capture = phase + index * period_s
+                if capture > duration_s:
+                    return
+                if capture > env.now:
+                    yield env.timeout(capture - env.now)
+                if not busy[0]:
+                    busy[0] = True
+                    env.process(frame())
+                index += 1
+
+        env.process(camera())
+
+    for ue in range(len(distances)):
+        ue_process(ue)
+    env.run(until=duration_s)
+    return _events(env), done[0]
+
+
+def cell_benchmark(scenario_path: Path, duration_s: float = 120.0, repeats: int = 3) -> str:
+    spec = load_scenario(scenario_path).points[0].spec
+    best = {"des": math.inf, "bare": math.inf}
+    counts = {}
+    for _ in range(repeats):
+        for name, fn in (("des", des_cell), ("bare", bare_cell)):
+            start = time.perf_counter()
+            counts[name] = fn(spec, duration_s)
+            best[name] = min(best[name], time.perf_counter() - start)
+    lines = [
+        f"benchmark: fading multi-UE cell ({spec.cell.ues} UEs, {SCHEME} on every frame, "
+        f"{spec.channel.uplink.bandwidth_hz / 1e6:g} MHz, coherence "
+        f"{spec.channel.uplink.fading.coherence_time_s * 1e3:g} ms, {duration_s:g} s simulated, "
+        f"best of {repeats})"
+    ]
+    rates = {}
+    for name in ("des", "bare"):
+        events, frames = counts[name]
+        rates[name] = (events / best[name], duration_s / best[name])
+        lines.append(
+            f"{'DES' if name == 'des' else 'bare SimPy':<10}  events {events:>9d}  frames "
+            f"{frames:>6d}  wall {best[name]:7.3f} s  {rates[name][0]:>10.0f} events/s  "
+            f"{rates[name][1]:7.1f} simulated s per wall s"
+        )
+    lines.append(
+        f"ratio DES / bare: events/s {rates['des'][0] / rates['bare'][0]:.3f} (target >= 0.5), "
+        f"simulated time per wall second {rates['des'][1] / rates['bare'][1]:.3f}"
+    )
+    return "\n".join(lines)
+
+
+def sweep_speedup_benchmark(scenario_path: Path, overrides: list[str]) -> str:
+    from gocfdr_des.runner import run
+
+    walls = {}
+    for label, executor, workers in (
+        ("serial", "serial", None),
+        (1, "processes", 1),
+        (2, "processes", 2),
+    ):
+        scenario = load_scenario(scenario_path, overrides)
+        start = time.perf_counter()
+        run(scenario, None, progress=False, executor=executor, workers=workers)
+        walls[label] = time.perf_counter() - start
+    points = len(load_scenario(scenario_path, overrides).points)
+    return "\n".join(
+        [
+            f"benchmark: sweep of {points} points ({Path(scenario_path).name}, "
+            f"{' '.join(overrides)})",
+            f"in-process (serial executor)  wall {walls['serial']:7.2f} s",
+            f"1 worker   wall {walls[1]:7.2f} s",
+            f"2 workers  wall {walls[2]:7.2f} s",
+            f"speed-up {walls[1] / walls[2]:.2f}x (target >= 1.7x)",
+        ]
+    )
+
+
+def large_sweep_benchmark(scenario_path: Path, workers: int | None = None) -> str:
+    from gocfdr_des.runner import run
+
+    scenario = load_scenario(scenario_path)
+    spec = scenario.spec
+    start = time.perf_counter()
+    result = run(scenario, None, progress=True, executor="processes", workers=workers)
+    wall = time.perf_counter() - start
+    runs = len(scenario.points) * spec.replications.count * len(spec.schemes)
+    faults = int(result.summary.loc[result.summary["stage"] == "end_to_end", "samples"].sum())
+    return "\n".join(
+        [
+            f"benchmark: {len(scenario.points)}-point x {spec.replications.count}-replication "
+            f"fading sweep ({Path(scenario_path).name}, {len(spec.schemes)} schemes: "
+            f"{runs} simulations, {faults} detected faults)",
+            f"wall {wall:.1f} s on {workers or 'all'} worker(s): "
+            f"{runs / wall:.0f} simulations/s, {np.round(wall / len(scenario.points), 2)} s/point",
+        ]
+    )
