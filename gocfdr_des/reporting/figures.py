@@ -125,6 +125,9 @@ def latency_cdf(samples: pd.DataFrame, path: Path, title: str) -> bool:
     bandwidth_of = ends.groupby("point")["bandwidth_hz"].first()
     chosen = _select_points(sorted(bandwidth_of.index, key=bandwidth_of.get))
     for ax, scheme in zip(axes[0], schemes, strict=True):
+        values_all = ends.loc[ends["scheme"] == scheme, "latency_ms"]
+        if values_all.min() > 0 and values_all.max() / values_all.min() > 4:
+            ax.set_xscale("log")
         for point in chosen:
             values = np.sort(
                 ends[(ends["scheme"] == scheme) & (ends["point"] == point)]["latency_ms"].to_numpy()
@@ -136,7 +139,6 @@ def latency_cdf(samples: pd.DataFrame, path: Path, title: str) -> bool:
                     where="post",
                     label=f"{bandwidth_of[point] / 1e6:.3g} MHz",
                 )
-        ax.set_xscale("log")
         ax.set_title(SCHEME_LABELS.get(scheme, scheme), fontsize=8)
         ax.set_xlabel("Detection latency (ms)")
         ax.grid(True, which="both", alpha=0.3)

@@ -76,6 +76,7 @@ def _budget_table(budget: pd.DataFrame) -> str:
     rows = [
         [
             format_hz(r["bandwidth_hz"]),
+            f"{r['distance_m']:g}",
             f"{r['path_loss_db']:.2f}",
             f"{r['rx_power_dbm']:.2f}",
             f"{r['noise_power_dbm']:.2f}",
@@ -87,6 +88,7 @@ def _budget_table(budget: pd.DataFrame) -> str:
     ]
     header = [
         "Bandwidth",
+        "Distance (m)",
         "Path loss (dB)",
         "Rx power (dBm)",
         "Noise (dBm)",
@@ -339,6 +341,8 @@ def write_reports(out_dir: str | Path) -> Path:
         f"{manifest['seed']}, config hash `{manifest['config_hash']}`, gocfdr-des "
         f"{manifest['package_version']} (commit `{manifest['git_commit'] or 'unknown'}`).\n",
         "## Uplink budget\n",
+        "At the mean SNR and the link's nominal distance (a cell's UEs have their own "
+        "distances: see the per-UE table).\n",
         _budget_table(budget) + "\n",
         "## Payloads\n",
         _payload_table(breakdown) + "\n",
