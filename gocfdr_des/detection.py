@@ -79,6 +79,12 @@ class DetectionModel:
                 out.append(CostedStep(step, duration, size, self.representation_name(step.payload)))
             else:
                 out.append(
-                    CostedStep(step, self.stage_cost_s(step.location, step.stage), None, None)
+                    CostedStep(
+                        step,
+                        self.stage_cost_s(step.location, step.stage),
+                        None,
+                        None,
+                        self.stage_distribution(step.location, step.stage),
+                    )
                 )
         return out

@@ -134,6 +134,10 @@ def _resolve_profiles(data: dict[str, Any], base_dir: Path) -> dict[str, Any]:
         loaded = read_yaml(profile_path, what="profile")
         if not isinstance(loaded, dict):
             raise ScenarioError("a profile file must be a mapping", source=str(profile_path))
+        loaded = {
+            **loaded,
+            "stages": _anchor_files(loaded.get("stages") or {}, profile_path.parent),
+        }
         try:
             profile = DeviceConfig.model_validate(loaded)
         except ValidationError as exc:
@@ -143,7 +147,7 @@ def _resolve_profiles(data: dict[str, Any], base_dir: Path) -> dict[str, Any]:
         merged = {k: v for k, v in loaded.items() if k != "stages"}
         merged.update({k: v for k, v in device.items() if k != "stages"})
         merged["stages"] = {
-            **_anchor_files(loaded.get("stages") or {}, profile_path.parent),
+            **loaded["stages"],
             **_anchor_files(device.get("stages") or {}, base_dir),
         }
         merged["profile"] = profile_ref

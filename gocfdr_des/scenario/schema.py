@@ -8,6 +8,8 @@ engine only ever sees checked input.
 from __future__ import annotations
 
 import difflib
+from functools import lru_cache
+from pathlib import Path
 from typing import Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
@@ -174,6 +176,9 @@ class StageCostConfig(StrictModel):
         missing = [n.removesuffix("_s") for n in need if getattr(self, n) is None]
         if missing:
             raise ValueError(f"dist {self.dist!r} needs {missing}")
+        if self.dist == "empirical" and not Path(self.file or "").is_file():
+            raise ValueError(f"samples file {self.file!r} not found")
+        self.to_distribution()  # parameter and file errors surface here, with their path
         return self
 
     def to_distribution(self) -> object:
@@ -187,11 +192,18 @@ class StageCostConfig(StrictModel):
             )
         if self.dist == "lognormal":
             return dists.LogNormal(self.mean_s, self.std_s)
-        return dists.Empirical.from_file(self.file)
+        return _empirical(self.file)
 
     @property
     def mean(self) -> float:
         return float(self.to_distribution().mean)
+
+
+@lru_cache(maxsize=256)
+def _empirical(path: str | None) -> object:
+    from gocfdr_des import dists
+
+    return dists.Empirical.from_file(path or "")
 
 
 StageCost = DurationS | StageCostConfig

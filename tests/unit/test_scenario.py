@@ -172,3 +172,48 @@ def test_json_schema_lists_aliases() -> None:
     schema = ScenarioSpec.model_json_schema(by_alias=True)
     link = schema["$defs"]["LinkConfig"]["properties"]
     assert {"bandwidth", "carrier", "distance", "tx_power"} <= set(link)
+
+
+def test_stage_cost_distributions_in_yaml(write_scenario, tmp_path) -> None:
+    from gocfdr_des.dists import Empirical, LogNormal, TruncatedNormal
+    from gocfdr_des.runner import run
+
+    (tmp_path / "profiles" / "seg_ms.csv").write_text("ms\n28\n30\n35\n")
+    (tmp_path / "profiles" / "rtx2060_goc.yaml").write_text(
+        "name: noisy\nstages:\n"
+        "  segmentation: {dist: empirical, file: seg_ms.csv}\n"
+        "  back_projection: {dist: truncated_normal, mean: 4 ms, std: 1 ms, low: 0 ms}\n"
+        "  sg_extraction: {dist: lognormal, mean: 87.93 ms, std: 9 ms}\n"
+        "  edge_point_extraction: 267.42 ms\n"
+    )
+    path = write_scenario(
+        replace={"  frame_policy: skip": "  frame_policy: skip\nreplications: {count: 300}"}
+    )
+    spec = load_scenario(path).points[0].spec
+    costs = spec.hardware.ue.stages_s
+    assert isinstance(costs["segmentation"].to_distribution(), Empirical)
+    assert isinstance(costs["back_projection"].to_distribution(), TruncatedNormal)
+    assert isinstance(costs["sg_extraction"].to_distribution(), LogNormal)
+    assert costs["segmentation"].mean == pytest.approx(0.031)
+    result = run(
+        load_scenario(
+            path, ["schemes=[local_task]", "sweep.grid.channel.uplink.bandwidth=[24 MHz]"]
+        ),
+        None,
+        progress=False,
+        executor="serial",
+    )
+    seg = result.samples[result.samples["stage"] == "segmentation"]["latency_ms"]
+    assert set(seg.round(6)) == {28.0, 30.0, 35.0}
+    sg = result.summary[result.summary["stage"] == "sg_extraction"].iloc[0]
+    assert sg["mean_ms"] == pytest.approx(87.93, rel=0.04)
+    assert sg["std_ms"] == pytest.approx(9.0, rel=0.2)
+    assert sg["replications"] == 300
+
+
+def test_bad_distribution_parameters(write_scenario, tmp_path) -> None:
+    (tmp_path / "profiles" / "rtx2060_goc.yaml").write_text(
+        "name: bad\nstages:\n  segmentation: {dist: lognormal, mean: 4 ms}\n"
+    )
+    with pytest.raises(ScenarioError, match=r"needs \['std'\]"):
+        load_scenario(write_scenario())
