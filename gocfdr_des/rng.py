@@ -17,9 +17,9 @@ import numpy as np
 
 def _word(name: str | int) -> int:
     if isinstance(name, int) and not isinstance(name, bool):
-        if name < 0:
-            raise ValueError(f"stream index {name} must be >= 0")
-        return name & 0xFFFFFFFF
+        if not 0 <= name <= 0xFFFFFFFF:
+            raise ValueError(f"stream index {name} must be in [0, 2**32)")
+        return name
     digest = hashlib.blake2b(str(name).encode("utf-8"), digest_size=4).digest()
     return int.from_bytes(digest, "little")
 

@@ -3,9 +3,15 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
-from scipy import special, stats
+from scipy import integrate, special, stats
+
+
+@lru_cache(maxsize=64)
+def _laguerre(m: float) -> tuple[np.ndarray, np.ndarray]:
+    return special.roots_genlaguerre(64, m - 1.0)
 
 
 @dataclass(frozen=True)
@@ -54,6 +60,30 @@ class NakagamiPowerGain:
     def sample(self, rng: np.random.Generator, size: int | None = None) -> float | np.ndarray:
         """Draw power gains from ``rng`` (passed in; never a global stream)."""
         return rng.gamma(self.m, self.omega / self.m, size=size)
+
+    def ergodic_spectral_efficiency(self, mean_snr: float) -> float:
+        """``E[log2(1 + SNR g / Omega)]`` in bit/s/Hz at mean SNR ``mean_snr``.
+
+        Rayleigh (m = 1) in closed form, ``log2(e) e^(1/snr) E1(1/snr)``; otherwise
+        generalised Gauss-Laguerre quadrature of the Gamma density (64 nodes) for m > 1, and
+        adaptive quadrature for m < 1, where the density is singular at 0.
+        """
+        if not mean_snr > 0:
+            return 0.0
+        if self.m == 1.0:
+            inv = 1.0 / mean_snr
+            if inv > 700:  # e^(1/snr) overflows; log2(1 + x) ~ x / ln 2 at tiny SNR
+                return mean_snr / np.log(2.0)
+            return float(np.log2(np.e) * np.exp(inv) * special.exp1(inv))
+        if self.m < 1.0:  # the Gamma density is singular at 0: adaptive quadrature
+            value, _ = integrate.quad(
+                lambda g: np.log1p(mean_snr * g / self.omega) * self.pdf(g), 0, np.inf, limit=400
+            )
+            return float(value / np.log(2.0))
+        nodes, weights = _laguerre(self.m)
+        gains = nodes / self.m  # g / Omega for x ~ Gamma(m, 1)
+        values = np.log1p(mean_snr * gains) / np.log(2.0)
+        return float(weights @ values / special.gamma(self.m))
 
     def as_scipy(self) -> stats.rv_continuous:
         return stats.gamma(a=self.m, scale=self.omega / self.m)

@@ -4,10 +4,11 @@ The link serves its active transfers as a fluid: between events every transfer `
 constant rate, and events are coherence-block boundaries, arrivals, completions and
 bandwidth changes. With ``n`` active transfers and available bandwidth ``B``:
 
-- OFDMA (equal share): ``r_i = (B/n) log2(1 + SNR_i(B/n) g_i)``; a UE puts all its power in
-  its share, so ``SNR_i(b) = P h_i / (N0 b NF)``.
-- TDMA (round-robin slots, slot << T_c, taken as a fluid time share):
+- OFDMA (equal share among the ``n`` transmitting radios): ``r_i = (B/n) log2(1 + SNR_i(B/n)
+  g_i)``; a UE puts all its power in its share, so ``SNR_i(b) = P h_i / (N0 b NF)``.
+- TDMA (round-robin slots among the radios, slot << T_c, taken as a fluid time share):
   ``r_i = (1/n) B log2(1 + SNR_i(B) g_i)``.
+- A radio with several transfers in flight splits its rate equally among them.
 - Adaptive rate: the Shannon rate of the block (above). Fixed rate ``R`` bit/s/Hz: the block
   carries ``R`` per Hz of the share if ``log2(1 + SNR g) >= R``, else nothing (outage) and the
   transfer waits for a better block.
@@ -126,6 +127,25 @@ class SharedLink:
     def active_transfers(self) -> int:
         return len(self._active)
 
+    def _shares(
+        self, serving: list[_Active], bandwidth_hz: float
+    ) -> tuple[float, float, list[float]]:
+        """Band and time share per radio, and each transfer's part of its radio's rate.
+
+        The band (OFDMA) or the airtime (TDMA) is divided among the distinct transmitting
+        radios; a radio with several transfers in flight splits its rate equally among them
+        (so a UE never gets more than one share, nor more than its power).
+        """
+        counts: dict[int, int] = {}
+        for item in serving:
+            counts[id(item.radio)] = counts.get(id(item.radio), 0) + 1
+        radios = len(counts)
+        if self.access == "ofdma":
+            share_hz, time_share = bandwidth_hz / radios, 1.0
+        else:
+            share_hz, time_share = bandwidth_hz, 1.0 / radios
+        return share_hz, time_share, [1.0 / counts[id(item.radio)] for item in serving]
+
     # -- rates -------------------------------------------------------------------------
     def _spectral(self, snr: np.ndarray) -> np.ndarray:
         spectral = np.log1p(snr) / _LN2
@@ -141,13 +161,10 @@ class SharedLink:
         when no radio fades). Rates are constant within a block because the active set and
         the bandwidth are, until the next event.
         """
-        n = len(self._active)
         bandwidth_hz = self.bandwidth.value_at(now)
         t_change = self.bandwidth.next_change_s(now)
-        if self.access == "ofdma":
-            share_hz, time_share = bandwidth_hz / n, 1.0
-        else:
-            share_hz, time_share = bandwidth_hz, 1.0 / n
+        share_hz, time_share, splits = self._shares(self._active, bandwidth_hz)
+        split = np.asarray(splits)
         snr_1hz = np.array([a.radio.snr_1hz_linear for a in self._active])
         fading = [a.radio.gains for a in self._active]
         reference = next((g for g in fading if g is not None), None)
@@ -159,7 +176,7 @@ class SharedLink:
             coherence_s = reference.coherence_s
             first_block = reference.block_index(now)
             # enough blocks to finish the largest remaining transfer at its mean rate, x2
-            mean_rate = time_share * share_hz * self._spectral(snr_1hz / share_hz)
+            mean_rate = split * time_share * share_hz * self._spectral(snr_1hz / share_hz)
             with np.errstate(divide="ignore"):
                 need_s = max(a.remaining_bits for a in self._active) / max(mean_rate.min(), 1.0)
             count = int(min(max(2 * need_s / coherence_s + 2, 4), 4096))
@@ -176,7 +193,9 @@ class SharedLink:
                     for g, a in zip(fading, self._active, strict=True)
                 ]
             )
-        rates = time_share * share_hz * self._spectral(snr_1hz[:, None] * gains / share_hz)
+        rates = (split * time_share * share_hz)[:, None] * self._spectral(
+            snr_1hz[:, None] * gains / share_hz
+        )
         return edges, rates, first_block
 
     @staticmethod
@@ -220,24 +239,20 @@ class SharedLink:
                 if block > radio.last_block:
                     radio.last_block = block
                     radio.blocks_served += 1
-                    radio.blocks_in_outage += row[j] == 0.0
+                    radio.blocks_in_outage += int(row[j] == 0.0)
 
     # -- the fluid server ----------------------------------------------------------------
     def _static_step(self, serving: list[_Active], now: float) -> tuple[list[float], float]:
         """Constant rates (no fading) until the next completion or bandwidth change."""
-        n = len(serving)
         bandwidth_hz = self.bandwidth.value_at(now)
-        if self.access == "ofdma":
-            share_hz, time_share = bandwidth_hz / n, 1.0
-        else:
-            share_hz, time_share = bandwidth_hz, 1.0 / n
+        share_hz, time_share, splits = self._shares(serving, bandwidth_hz)
         rates = []
-        for item in serving:
+        for item, split in zip(serving, splits, strict=True):
             radio = item.radio
             spectral = math.log1p(radio.snr_1hz_linear * radio.budget.fading.mean / share_hz) / _LN2
             if self.rate_mode == "fixed":
                 spectral = self.target_se if spectral >= self.target_se else 0.0
-            rates.append(time_share * share_hz * spectral)
+            rates.append(split * time_share * share_hz * spectral)
         end_s = self.bandwidth.next_change_s(now)
         for item, rate in zip(serving, rates, strict=True):
             if rate > 0:
@@ -254,10 +269,7 @@ class SharedLink:
         n = len(serving)
         bandwidth_hz = self.bandwidth.value_at(now)
         t_change = self.bandwidth.next_change_s(now)
-        if self.access == "ofdma":
-            share_hz, time_share = bandwidth_hz / n, 1.0
-        else:
-            share_hz, time_share = bandwidth_hz, 1.0 / n
+        share_hz, time_share, splits = self._shares(serving, bandwidth_hz)
         reference = next(a.radio.gains for a in serving if a.radio.gains is not None)
         coherence_s = reference.coherence_s
         first = reference.block_index(now)
@@ -280,7 +292,7 @@ class SharedLink:
                 spectral = math.log1p(scale[i] * g) / _LN2
                 if fixed:
                     spectral = self.target_se if spectral >= self.target_se else 0.0
-                rate = time_share * share_hz * spectral
+                rate = splits[i] * time_share * share_hz * spectral
                 rates[i].append(rate)
                 if rate > 0 and left[i] <= rate * (stop - start):
                     finish[i] = start + left[i] / rate

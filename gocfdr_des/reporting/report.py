@@ -225,7 +225,7 @@ def _des_thresholds_section(thresholds: dict) -> str:
                         statistic,
                         format_hz(value) if value is not None else "no crossing in the sweep",
                         f"[{format_hz(ci[0])}, {format_hz(ci[1])}]" if ci else "",
-                        str(entry["replications"]),
+                        str(entry.get(f"{name}_replications", "")),
                     ]
                 )
         header = ["Threshold", "Curve", "Bandwidth", "95 % CI", "Replications"]

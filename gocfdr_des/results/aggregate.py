@@ -1,9 +1,10 @@
 """From the tidy per-point rows to the tables of a run (pure pandas; no simulator imports).
 
 Statistics conventions: a replication is the independent unit, so the confidence interval
-of a mean uses the per-replication means (Student t over replications); quantiles and the
-deadline-miss probability pool every detected fault (order-statistic and Wilson intervals,
-which treat the faults of one replication as independent).
+of a mean is that of the pooled mean as a ratio estimator over replications (Student t,
+``R - 1`` degrees of freedom; none from one replication); quantiles and the deadline-miss
+probability pool every detected fault (order-statistic and Wilson intervals, which treat the
+faults of one replication as independent).
 """
 
 from __future__ import annotations
@@ -14,7 +15,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from gocfdr_des.results.statistics import mean_ci, quantile_key, summarize
+from gocfdr_des.results.statistics import quantile_key, summarize
 
 END_TO_END = "end_to_end"
 KEY_COLUMNS = ["point", "scheme", "stage"]
@@ -84,6 +85,30 @@ def _rep_means(frame: pd.DataFrame) -> np.ndarray:
     return frame.groupby("replication")["latency_ms"].mean().to_numpy() / 1e3
 
 
+def pooled_mean_ci(
+    values: pd.Series, replications: pd.Series, confidence: float
+) -> tuple[float, float, float]:
+    """Mean over all samples with a CI that treats replications as the independent unit.
+
+    The pooled mean is the ratio estimator ``sum_r S_r / sum_r N_r`` of per-replication sums
+    ``S_r`` and counts ``N_r``; its variance is ``s_d^2 / (R Nbar^2)`` with
+    ``d_r = S_r - mean N_r`` (the delta method), and the interval uses Student t with
+    ``R - 1`` degrees of freedom. With one replication there is no interval (nan).
+    """
+    from scipy import stats
+
+    grouped = values.groupby(replications)
+    sums, counts = grouped.sum().to_numpy(), grouped.size().to_numpy()
+    mean = float(sums.sum() / counts.sum())
+    reps = len(sums)
+    if reps < 2:
+        return mean, math.nan, math.nan
+    residuals = sums - mean * counts
+    variance = residuals.var(ddof=1) / (reps * counts.mean() ** 2)
+    half = float(stats.t.ppf(0.5 + confidence / 2, reps - 1) * math.sqrt(variance))
+    return mean, mean - half, mean + half
+
+
 def summary_table(
     faults: pd.DataFrame,
     points: pd.DataFrame,
@@ -100,10 +125,8 @@ def summary_table(
         stats = summarize(
             values_s, deadline_s=deadline_s, quantiles=quantiles, confidence=confidence
         )
-        rep_means = _rep_means(frame)
-        if len(rep_means) >= 2:
-            ci = mean_ci(rep_means, confidence)
-            stats["mean_ci_low"], stats["mean_ci_high"] = ci.low, ci.high
+        _, low_ms, high_ms = pooled_mean_ci(frame["latency_ms"], frame["replication"], confidence)
+        stats["mean_ci_low"], stats["mean_ci_high"] = low_ms / 1e3, high_ms / 1e3
         row: dict[str, Any] = {
             "point": point,
             "scheme": scheme,
@@ -180,42 +203,47 @@ def des_thresholds(
     ends = faults[faults["stage"] == END_TO_END]
     points = sorted(bandwidth_of_point, key=bandwidth_of_point.get)
     bandwidths = np.array([bandwidth_of_point[p] for p in points])
-    reps = np.sort(ends["replication"].unique())
+    reps_at = {
+        scheme: set.intersection(
+            *[set(frame.loc[frame["point"] == p, "replication"]) for p in points]
+        )
+        for scheme, frame in ends.groupby("scheme")
+    }
     one_per_rep = bool((ends.groupby(["scheme", "point", "replication"]).size() == 1).all())
-    if one_per_rep:
-        # one fault per replication: a (point x replication) matrix per scheme, vectorised
-        matrices = {
-            scheme: frame.pivot(index="point", columns="replication", values="latency_ms")
-            .reindex(index=points, columns=reps)
-            .to_numpy()
-            for scheme, frame in ends.groupby("scheme")
-        }
+    cube: dict[tuple[str, int], dict[int, np.ndarray]] = {}
+    for (scheme, point, rep), frame in ends.groupby(["scheme", "point", "replication"]):
+        cube.setdefault((scheme, point), {})[rep] = frame["latency_ms"].to_numpy()
 
-        def curve(scheme: str, chosen: np.ndarray) -> np.ndarray:
-            matrix = matrices.get(scheme)
-            if matrix is None:
-                return np.full(len(points), np.nan)
-            columns = np.searchsorted(reps, chosen)
-            sub = matrix[:, columns]
+    all_reps = np.sort(ends["replication"].unique())
+    matrices = {}
+    if one_per_rep:  # one fault per replication: a (point x replication) matrix per scheme
+        for scheme, frame in ends.groupby("scheme"):
+            matrices[scheme] = (
+                frame.pivot(index="point", columns="replication", values="latency_ms")
+                .reindex(index=points, columns=all_reps)
+                .to_numpy()
+            )
+
+    def curve(scheme: str, chosen: np.ndarray) -> np.ndarray:
+        if one_per_rep:
+            sub = matrices[scheme][:, np.searchsorted(all_reps, chosen)]
             return sub.mean(axis=1) if statistic == "mean" else np.quantile(sub, 0.95, axis=1)
+        out = []
+        for point in points:
+            values = np.concatenate([cube[(scheme, point)][r] for r in chosen])
+            out.append(values.mean() if statistic == "mean" else np.quantile(values, 0.95))
+        return np.asarray(out)
 
-    else:
-        cube: dict[tuple[str, int], dict[int, np.ndarray]] = {}
-        for (scheme, point, rep), frame in ends.groupby(["scheme", "point", "replication"]):
-            cube.setdefault((scheme, point), {})[rep] = frame["latency_ms"].to_numpy()
-
-        def curve(scheme: str, chosen: np.ndarray) -> np.ndarray:
-            out = []
-            for point in points:
-                per_rep = cube.get((scheme, point))
-                if per_rep is None:
-                    return np.full(len(points), np.nan)
-                values = np.concatenate([per_rep[r] for r in chosen if r in per_rep])
-                out.append(values.mean() if statistic == "mean" else np.quantile(values, 0.95))
-            return np.asarray(out)
-
-    result: dict[str, Any] = {"statistic": statistic, "replications": len(reps)}
+    result: dict[str, Any] = {"statistic": statistic}
     for name, local in (("B1", "local_motion"), ("B2", "local_task")):
+        # the replications both schemes ran at every point: pairs stay paired
+        reps = np.array(sorted(reps_at.get(local, set()) & reps_at.get("edge", set())))
+        result[f"{name}_replications"] = len(reps)
+        if len(reps) == 0:
+            result.update(
+                {f"{name}_hz": math.nan, f"{name}_ci_hz": None, f"{name}_bootstrap_found": None}
+            )
+            continue
         estimate = _crossing_log(bandwidths, curve(local, reps), curve("edge", reps))
         boots = []
         if len(reps) >= 2 and math.isfinite(estimate):
@@ -249,14 +277,16 @@ def online_table(
     rows = []
     for (point, policy), frame in ends.groupby(["point", "scheme"], sort=False):
         paired = frame.set_index(key)["latency_ms"] - oracle.reindex(frame.set_index(key).index)
-        paired = paired.dropna()
-        extra = mean_ci(paired.to_numpy(), confidence) if len(paired) else None
+        paired = paired.dropna().reset_index()
+        extra_mean, extra_low, extra_high = (
+            pooled_mean_ci(paired["latency_ms"], paired["replication"], confidence)
+            if len(paired)
+            else (math.nan, math.nan, math.nan)
+        )
         w = windows[(windows["point"] == point) & (windows["scheme"] == policy)]
         switches = w.groupby("replication")["switches"].first()
-        latency = (
-            mean_ci(_rep_means(frame) * 1e3, confidence)
-            if frame["replication"].nunique() > 1
-            else None
+        mean_ms, low_ms, high_ms = pooled_mean_ci(
+            frame["latency_ms"], frame["replication"], confidence
         )
         rows.append(
             {
@@ -264,13 +294,13 @@ def online_table(
                 "policy": policy,
                 "replications": frame["replication"].nunique(),
                 "faults": len(frame),
-                "mean_ms": frame["latency_ms"].mean(),
-                "mean_ci_low_ms": latency.low if latency else math.nan,
-                "mean_ci_high_ms": latency.high if latency else math.nan,
+                "mean_ms": mean_ms,
+                "mean_ci_low_ms": low_ms,
+                "mean_ci_high_ms": high_ms,
                 "p95_ms": float(np.quantile(frame["latency_ms"], 0.95)),
-                "extra_vs_oracle_ms": extra.mean if extra else math.nan,
-                "extra_ci_low_ms": extra.low if extra else math.nan,
-                "extra_ci_high_ms": extra.high if extra else math.nan,
+                "extra_vs_oracle_ms": extra_mean,
+                "extra_ci_low_ms": extra_low,
+                "extra_ci_high_ms": extra_high,
                 "switches_per_replication": float(switches.mean()) if len(switches) else math.nan,
             }
         )

@@ -2,7 +2,9 @@
 
 Random streams (see :mod:`gocfdr_des.rng`) are addressed by replication and component, never
 by scheme or sweep point, so every scheme and every point of a sweep sees the same
-placements, shadowing, fading, fault times and stage-cost draws in replication ``r``.
+placements, shadowing, fading, fault times and camera phases in replication ``r``. Stage
+costs come from one stream per UE too, but they are drawn frame by frame, so a scheme or a
+bandwidth that processes other frames sees other draws for the detecting frame.
 """
 
 from __future__ import annotations

@@ -62,7 +62,8 @@ class DetectionRun:
         return self.detecting_frame.done_s - self.fault_time_s
 
     def detecting_trace(self) -> list[StageRecord]:
-        return [r for r in self.trace if r.frame == self.detecting_frame.frame]
+        frame = self.detecting_frame
+        return [r for r in self.trace if r.frame == frame.frame and r.ue == frame.ue]
 
 
 def run_cell(spec: ScenarioSpec, scheme: str, replication: int = 0, **options) -> CellRun:
@@ -83,12 +84,12 @@ def _horizon_error(spec: ScenarioSpec, scheme: str, undetected: list[Fault]) -> 
 
 
 def simulate_detection(spec: ScenarioSpec, scheme: str, replication: int = 0) -> DetectionRun:
-    """The first fault of UE 0, with UE 0's full frame trace (the paper's single-link view)."""
+    """The first fault of the cell, with its UE's full frame trace (the single-link view)."""
     cell = run_cell(spec, scheme, replication)
     if not cell.faults:
         raise ScenarioError("the scenario generates no fault to detect", path="cell.faults")
-    pipeline: UEPipeline = cell.ues[0]
-    fault = pipeline.faults[0] if pipeline.faults else cell.faults[0]
+    fault = min(cell.faults, key=lambda f: (f.time_s, f.ue))
+    pipeline: UEPipeline = cell.ues[fault.ue]
     if fault.frame is None:
         raise _horizon_error(spec, scheme, cell.undetected)
     records: list[StageRecord] = []

@@ -5,7 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 
-@dataclass
+@dataclass(eq=False)  # identity semantics: faults and frames are mutable run state
 class Fault:
     """A fault at one UE; ``frame`` is the frame whose completion detected it."""
 
@@ -29,7 +29,7 @@ class StepTiming:
     representation: str | None
 
 
-@dataclass
+@dataclass(eq=False)
 class Frame:
     ue: int
     index: int

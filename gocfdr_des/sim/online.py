@@ -3,7 +3,10 @@
 Every ``window`` a controller picks the scheme for one fault level (``local_*`` below the
 threshold, ``edge`` above it) from a bandwidth estimate: an EWMA of the throughput of the
 UE's recent transfers (data and a small status probe sent each window), turned into a
-bandwidth by inverting ``R(B) = B log2(1 + SNR_1Hz / B)`` at the UE's mean SNR. The oracle
+bandwidth by inverting the UE's average rate ``R(B)`` (Shannon at the mean SNR, or the
+ergodic rate under block fading). The thresholds are those of one link with the whole
+band, so in a cell the estimate (the UE's share) and the oracle (the whole band) differ by
+the sharing; the shipped online examples have one UE. The oracle
 policy decides from the true bandwidth at the same instants; ``fixed`` policies never
 switch. All policies see the same faults, fading and bandwidth profile (common random
 numbers), so their latency differences are paired.
@@ -29,14 +32,18 @@ POLICIES = ("adaptive", "oracle", "fixed_local", "fixed_edge")
 
 
 def bandwidth_for_rate_hz(radio: Radio, rate_bps: float) -> float:
-    """The bandwidth at which ``radio`` at its mean SNR would reach ``rate_bps``."""
-    snr_1hz = radio.snr_1hz_linear * radio.budget.fading.mean
+    """The bandwidth at which ``radio`` would reach ``rate_bps`` on average: the Shannon
+    rate of its mean SNR for a static radio, the ergodic rate under block fading."""
+    fading = radio.budget.fading
+    snr_1hz = radio.snr_1hz_linear * fading.mean
     ceiling = snr_1hz * math.log2(math.e)  # R(B) -> S/N0 log2 e as B -> infinity
     if rate_bps >= ceiling * (1 - 1e-9):
         return math.inf
 
     def gap(log_b: float) -> float:
         b = 10.0**log_b
+        if radio.gains is not None:
+            return b * fading.ergodic_spectral_efficiency(snr_1hz / b) - rate_bps
         return b * math.log1p(snr_1hz / b) / math.log(2.0) - rate_bps
 
     return 10.0 ** brentq(gap, -3.0, 15.0, xtol=1e-10)

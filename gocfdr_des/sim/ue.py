@@ -116,7 +116,7 @@ class UEPipeline:
     def _captures(self, stop_s: float) -> Generator[tuple[float, list[Fault] | None], None, None]:
         """Capture times, each with the faults it shows (None: every pending fault)."""
         if self.camera.trigger == "fault":
-            # an event-triggered camera: one frame per fault, showing that fault
+            # an event-triggered camera: one frame per fault
             for fault in self.faults:
                 if fault.time_s <= stop_s:
                     yield fault.time_s, [fault]
@@ -138,6 +138,10 @@ class UEPipeline:
                 yield env.timeout(capture_s - env.now)
             while self._future and self._future[0].time_s <= capture_s:
                 self.pending.append(self._future.popleft())
+            if shown is not None:
+                # a triggered frame shows its fault and any earlier one whose own frame was
+                # dropped, so a busy pipeline delays detection instead of losing faults
+                shown = [f for f in self.pending if f.claimed_by is None and f not in shown] + shown
             frame = Frame(self.ue, index, env.now, list(self.pending) if shown is None else shown)
             self.captured += 1
             if self.record_frames:

@@ -171,3 +171,21 @@ def test_named_streams_are_independent_and_stable() -> None:
     assert not np.allclose(x, y)
     np.testing.assert_array_equal(x, z)
     assert not np.allclose(x, stream(2, "rep", 0, "ue", 0, "uplink_fading").random(5))
+
+
+@pytest.mark.parametrize("access", ["ofdma", "tdma"])
+def test_one_radio_gets_one_share_whatever_its_transfer_count(access: str) -> None:
+    radio = Radio("a", BUDGET)
+    (one,) = _transfer_times({"access": access}, [radio], [2_000_000])
+    two = _transfer_times({"access": access}, [radio, radio], [1_000_000, 1_000_000])
+    assert two == pytest.approx([one, one], rel=1e-9)
+
+
+def test_fading_paths_agree_on_a_long_shared_transfer() -> None:
+    # one long transfer (vectorised epochs) and short ones (pure-Python epochs) together
+    radios = [_fading_radio(1.0, 21 + i) for i in range(3)]
+    times = _transfer_times(
+        {"access": "ofdma"}, radios, [40_000_000, 200_000, 200_000], starts_s=[0.0, 0.05, 0.3]
+    )
+    assert all(t > 0 for t in times)
+    assert times[0] > 40_000_000 * 8 / BUDGET.rate_bps(24e6)

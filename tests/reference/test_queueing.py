@@ -91,3 +91,13 @@ def test_priority_queue_serves_motion_faults_first() -> None:
     assert motion < 0.5 * task
     # work-conserving: the overall mean wait is the same as FIFO's (same arrivals)
     assert waits.mean() == pytest.approx(fifo.mean(), rel=0.05)
+
+
+def test_triggered_frames_dropped_by_a_busy_pipeline_lose_no_fault() -> None:
+    spec = _spec(5.0, 200)
+    sim = spec.simulation.model_copy(update={"max_in_flight": 1, "frame_policy": "skip"})
+    spec = spec.model_copy(update={"simulation": sim})
+    cell = run_cell(spec, "edge", 0, record_frames=True)
+    dropped = [f for f in cell.ues[0].frames if f.dropped]
+    assert dropped, "the 0.1 s service at 5 Hz must drop some triggered frames"
+    assert not cell.undetected

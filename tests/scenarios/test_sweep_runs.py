@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import numpy as np
 import pandas as pd
 import pytest
 
@@ -142,3 +143,38 @@ def test_killed_cli_sweep_resumes_to_the_uninterrupted_result(tmp_path) -> None:
     )
     for name in ("summary.csv", "breakdown.csv", "thresholds.json"):
         assert (out / name).read_text() == (fresh / name).read_text(), name
+
+
+def test_fading_thresholds_survive_unequal_replication_counts() -> None:
+    overrides = [
+        "replications.target_rel_half_width=0.04",
+        "replications.min_count=10",
+        "replications.max_count=40",
+        "report.bootstrap=50",
+        "sweep.grid.channel.uplink.bandwidth={logspace: {start: 10 MHz, stop: 400 MHz, num: 6}}",
+    ]
+    result = run(load_scenario(FADING, overrides), None, progress=False, executor="serial")
+    ends = result.summary[result.summary["stage"] == "end_to_end"]
+    assert ends["replications"].nunique() > 1  # schemes stopped at different counts
+    des = result.thresholds["groups"][0]["des"]["mean"]
+    assert 10e6 < des["B1_hz"] < 400e6
+    assert des["B1_replications"] >= 10
+
+
+def test_pooled_mean_ci_is_centred_and_needs_two_replications() -> None:
+    from gocfdr_des.results.aggregate import pooled_mean_ci
+
+    values = pd.Series([1.0, 3.0, 2.0, 2.0, 10.0])
+    reps = pd.Series([0, 0, 1, 1, 2])
+    mean, low, high = pooled_mean_ci(values, reps, 0.95)
+    assert mean == pytest.approx(18 / 5)
+    assert low < mean < high
+    _, low1, high1 = pooled_mean_ci(values, pd.Series([0] * 5), 0.95)
+    assert np.isnan(low1) and np.isnan(high1)
+    # one sample per replication: the ordinary t interval
+    from gocfdr_des.results.statistics import mean_ci
+
+    x = pd.Series([1.0, 2.0, 4.0, 7.0])
+    _, lo, hi = pooled_mean_ci(x, pd.Series(range(4)), 0.95)
+    ci = mean_ci(x.to_numpy(), 0.95)
+    assert (lo, hi) == pytest.approx((ci.low, ci.high))

@@ -47,3 +47,13 @@ def test_invalid_parameters(m: float, omega: float) -> None:
 
 def test_repr_is_readable() -> None:
     assert repr(NakagamiPowerGain(1, 1)) == "NakagamiPowerGain(m=1, Omega=1)"
+
+
+@pytest.mark.parametrize("m", [0.5, 1.0, 2.0, 5.0])
+@pytest.mark.parametrize("snr", [0.1, 10.0, 1e4])
+def test_ergodic_spectral_efficiency_matches_integration(m: float, snr: float) -> None:
+    fading = NakagamiPowerGain(m, 1.0)
+    expected, _ = integrate.quad(
+        lambda g: np.log2(1 + snr * g) * fading.pdf(g), 0, np.inf, limit=400
+    )
+    assert fading.ergodic_spectral_efficiency(snr) == pytest.approx(expected, rel=2e-3)
