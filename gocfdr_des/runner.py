@@ -20,7 +20,7 @@ import numpy as np
 import pandas as pd
 
 from gocfdr_des import __version__
-from gocfdr_des.analytic import latency_curve_s
+from gocfdr_des.analytic import detection_latency_s, latency_curve_s
 from gocfdr_des.detection import DetectionModel
 from gocfdr_des.offload import OffloadPolicy, offloading_thresholds
 from gocfdr_des.results import aggregate, store
@@ -228,6 +228,13 @@ def run(
         Task(p.index, f"point-{p.index:05d}", PointPayload(p.index, p.spec, spec.report.trace))
         for p in scenario.points
     ]
+    # longest first (the analytic latency of all schemes is a cost proxy): the pool then
+    # ends with short points and its workers finish together
+    cost = {
+        p.index: sum(detection_latency_s(p.spec, scheme) for scheme in p.spec.schemes)
+        for p in scenario.points
+    }
+    tasks.sort(key=lambda task: -cost[task.index])
     chosen = executor
     if executor == "processes" and len(tasks) == 1:
         chosen = "serial"
@@ -242,7 +249,8 @@ def run(
         progress=progress,
         desc=scenario.name,
     )
-    rows = pd.concat(frames, ignore_index=True)
+    order = sorted(range(len(tasks)), key=lambda i: tasks[i].index)
+    rows = pd.concat([frames[i] for i in order], ignore_index=True)
     kinds = aggregate.split_kinds(rows)
     points = _points_table(scenario)
     faults, ues = kinds["fault"], kinds["ue"]
