@@ -82,7 +82,7 @@ def run_benchmark(simulated_s: float = 2000.0, repeats: int = 3) -> str:
     frames_des = frames_bare = 0
     for _ in range(repeats):
         start = time.perf_counter()
-        frames_des = simulate_throughput(spec, SCHEME, simulated_s).processed
+        frames_des = simulate_throughput(spec, SCHEME, simulated_s).ues[0].processed
         best_des = min(best_des, time.perf_counter() - start)
         start = time.perf_counter()
         frames_bare = bare_simpy_frames(stage_costs, airtime, period, simulated_s)

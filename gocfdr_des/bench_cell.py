@@ -23,7 +23,8 @@ from gocfdr_des.channel.budget import LinkBudget
 from gocfdr_des.detection import DetectionModel, link_budget
 from gocfdr_des.rng import stream
 from gocfdr_des.scenario.loader import load_scenario
-from gocfdr_des.sim.cell import build_cell, ue_distances_m
+from gocfdr_des.sim.cell import ue_distances_m
+from gocfdr_des.sim.engine import simulate_throughput
 
 SCHEME = "local_motion"
 
@@ -33,16 +34,7 @@ def _events(env: simpy.Environment) -> int:
 
 
 def des_cell(spec, duration_s: float) -> tuple[int, int]:
-    cell = build_cell(
-        spec,
-        SCHEME,
-        0,
-        record_frames=False,
-        faults_enabled=False,
-        camera_stop_s=duration_s,
-        every_frame_faulty=True,
-    )
-    cell.env.run(until=duration_s)
+    cell = simulate_throughput(spec, SCHEME, duration_s)
     return _events(cell.env), sum(p.processed for p in cell.ues)
 
 

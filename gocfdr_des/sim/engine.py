@@ -108,8 +108,9 @@ def simulate_detection(spec: ScenarioSpec, scheme: str, replication: int = 0) ->
     )
 
 
-def simulate_throughput(spec: ScenarioSpec, scheme: str, duration_s: float) -> UEPipeline:
-    """Run UE 0 for ``duration_s`` with every frame on the fault path, without records."""
+def simulate_throughput(spec: ScenarioSpec, scheme: str, duration_s: float) -> CellRun:
+    """Run every UE for ``duration_s`` with every frame on the fault path, without records
+    (the load of the benchmarks)."""
     cell = build_cell(
         spec,
         scheme,
@@ -120,4 +121,4 @@ def simulate_throughput(spec: ScenarioSpec, scheme: str, duration_s: float) -> U
         every_frame_faulty=True,
     )
     cell.env.run(until=duration_s)
-    return cell.ues[0]
+    return cell

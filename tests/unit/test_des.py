@@ -91,7 +91,7 @@ def test_queue_policy_is_fifo_and_bounded(table2_path) -> None:
 
 def test_queue_never_exceeds_capacity(table2_path) -> None:
     spec = _spec(table2_path, "simulation.frame_policy=queue", "simulation.queue_capacity=3")
-    pipeline = simulate_throughput(spec, "local_motion", duration_s=60.0)
+    pipeline = simulate_throughput(spec, "local_motion", duration_s=60.0).ues[0]
     assert len(pipeline.waiting) <= 3
     assert pipeline.captured == pipeline.processed + pipeline.dropped + pipeline.in_flight + len(
         pipeline.waiting
