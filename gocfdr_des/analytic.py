@@ -23,14 +23,20 @@ def detection_breakdown_s(
     return {c.step.stage: c.duration_s for c in model.costed_steps(scheme)}
 
 
+def model_latency_s(model: DetectionModel, scheme: str, bandwidth_hz: float) -> float:
+    """End-to-end latency of ``scheme`` at ``bandwidth_hz`` from an existing model."""
+    return sum(c.duration_s for c in model.costed_steps(scheme, bandwidth_hz))
+
+
 def detection_latency_s(
     spec: ScenarioSpec, scheme: str, bandwidth_hz: float | None = None
 ) -> float:
     """End-to-end detection latency of ``scheme`` at ``bandwidth_hz`` (Sec. IV-C)."""
-    return sum(detection_breakdown_s(spec, scheme, bandwidth_hz).values())
+    model = DetectionModel(spec, bandwidth_hz)
+    return model_latency_s(model, scheme, model.bandwidth_hz)
 
 
 def latency_curve_s(spec: ScenarioSpec, scheme: str, bandwidths_hz: list[float]) -> list[float]:
     """:func:`detection_latency_s` over many bandwidths, reusing one model."""
     model = DetectionModel(spec)
-    return [sum(c.duration_s for c in model.costed_steps(scheme, b)) for b in bandwidths_hz]
+    return [model_latency_s(model, scheme, b) for b in bandwidths_hz]

@@ -119,10 +119,7 @@ def _positive(value: float, flag: str) -> float:
 def _cmd_report(args: argparse.Namespace) -> int:
     from gocfdr_des.reporting.report import write_reports
 
-    path = Path(args.dir)
-    if not (path / "breakdown.csv").is_file():
-        raise ScenarioError("no breakdown.csv here; run `gocfdr run` first", source=str(path))
-    print(write_reports(path))
+    print(write_reports(Path(args.dir)))
     return EXIT_OK
 
 

@@ -15,7 +15,8 @@ from dataclasses import dataclass
 
 from scipy.optimize import brentq
 
-from gocfdr_des.analytic import detection_latency_s
+from gocfdr_des.analytic import model_latency_s
+from gocfdr_des.detection import DetectionModel
 from gocfdr_des.scenario.schema import ScenarioSpec
 
 
@@ -70,9 +71,10 @@ class Thresholds:
 def offloading_thresholds(spec: ScenarioSpec) -> Thresholds:
     """B1 and B2 of a scenario point (independent of its own bandwidth setting)."""
     lo, hi = spec.thresholds.search_min_hz, spec.thresholds.search_max_hz
+    model = DetectionModel(spec)
 
     def diff(local: str) -> Callable[[float], float]:
-        return lambda b: detection_latency_s(spec, "edge", b) - detection_latency_s(spec, local, b)
+        return lambda b: model_latency_s(model, "edge", b) - model_latency_s(model, local, b)
 
     return Thresholds(
         b1=crossing_bandwidth(diff("local_motion"), lo, hi, "local_motion"),

@@ -11,7 +11,7 @@ import json
 import math
 import platform
 import subprocess
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from datetime import UTC, datetime
 from pathlib import Path
 from typing import Any
@@ -32,7 +32,6 @@ from gocfdr_des.sweep.executors import Task, run_tasks
 from gocfdr_des.sweep.point import PointPayload, simulate_point
 
 BANDWIDTH_KEY = "channel.uplink.bandwidth"
-SAMPLES_PARQUET = "samples.parquet"
 
 
 @dataclass
@@ -49,7 +48,6 @@ class RunResult:
     online: pd.DataFrame | None = None
     windows: pd.DataFrame | None = None
     out_dir: Path | None = None
-    extra: dict[str, Any] = field(default_factory=dict)
 
 
 def _decision_row(policy: OffloadPolicy, point: Point) -> dict[str, Any]:
@@ -308,7 +306,7 @@ def _write(scenario: Scenario, result: RunResult, out_dir: Path, manifest: dict)
     runs.write_table(store.FRAMES_CSV, result.frames)
     runs.write_table(store.CURVES_CSV, result.curves)
     runs.write_table(store.LINK_BUDGET_CSV, result.link_budget)
-    result.samples.to_parquet(out_dir / SAMPLES_PARQUET, index=False)
+    result.samples.to_parquet(out_dir / store.SAMPLES_PARQUET, index=False)
     if result.online is not None:
         runs.write_table(store.ONLINE_CSV, result.online)
         runs.write_table(store.WINDOWS_CSV, result.windows)

@@ -7,6 +7,7 @@ from pathlib import Path
 
 import pandas as pd
 
+from gocfdr_des.errors import ScenarioError
 from gocfdr_des.reporting.figures import (
     deadline_miss_vs_bandwidth,
     latency_cdf,
@@ -298,6 +299,23 @@ def _online_section(online: pd.DataFrame) -> str:
 def write_reports(out_dir: str | Path) -> Path:
     """Write breakdown.md/.tex, comparison.csv, the figure and report.md into ``out_dir``."""
     runs = store.RunStore(out_dir)
+    required = [
+        store.BREAKDOWN_CSV,
+        store.SUMMARY_CSV,
+        store.PER_UE_CSV,
+        store.THRESHOLDS_JSON,
+        store.MANIFEST_JSON,
+        store.CURVES_CSV,
+        store.LINK_BUDGET_CSV,
+        store.SAMPLES_PARQUET,
+    ]
+    missing = [name for name in required if not runs.exists(name)]
+    if missing:
+        raise ScenarioError(
+            f"not a complete run directory: missing {', '.join(missing)} "
+            "(run `gocfdr run SCENARIO --out DIR` first)",
+            source=str(out_dir),
+        )
     breakdown = runs.table(store.BREAKDOWN_CSV)
     breakdown["representation"] = breakdown["representation"].where(
         breakdown["representation"].notna(), None
@@ -311,7 +329,7 @@ def write_reports(out_dir: str | Path) -> Path:
     budget = runs.table(store.LINK_BUDGET_CSV)
     summary = runs.table(store.SUMMARY_CSV)
     per_ue = runs.table(store.PER_UE_CSV)
-    samples = pd.read_parquet(runs.path("samples.parquet"))
+    samples = pd.read_parquet(runs.path(store.SAMPLES_PARQUET))
     samples = samples.merge(budget[["point", "bandwidth_hz"]], on="point", how="left")
 
     table_md = breakdown_markdown(breakdown)

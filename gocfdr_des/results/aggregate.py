@@ -15,7 +15,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from gocfdr_des.results.statistics import quantile_key, summarize
+from gocfdr_des.results.statistics import summarize
 
 END_TO_END = "end_to_end"
 KEY_COLUMNS = ["point", "scheme", "stage"]
@@ -79,10 +79,6 @@ def breakdown_table(faults: pd.DataFrame, ues: pd.DataFrame, points: pd.DataFram
         "detecting_frame",
     ]
     return table[order]
-
-
-def _rep_means(frame: pd.DataFrame) -> np.ndarray:
-    return frame.groupby("replication")["latency_ms"].mean().to_numpy() / 1e3
 
 
 def pooled_mean_ci(
@@ -260,10 +256,6 @@ def des_thresholds(
         )
         result[f"{name}_bootstrap_found"] = len(finite) / bootstrap if boots else None
     return result
-
-
-def quantile_columns(quantiles: list[float]) -> list[str]:
-    return [f"{quantile_key(q)}_ms" for q in quantiles]
 
 
 def online_table(

@@ -30,7 +30,3 @@ class FrameRecord(NamedTuple):
     done_s: float | None
     dropped: bool
     ue: int = 0
-
-
-TRACE_COLUMNS = list(StageRecord._fields)
-FRAME_COLUMNS = list(FrameRecord._fields)

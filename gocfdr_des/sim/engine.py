@@ -24,24 +24,6 @@ def frame_record(frame: Frame) -> FrameRecord:
     )
 
 
-def stage_records(frame: Frame) -> list[StageRecord]:
-    return [
-        StageRecord(
-            frame.index,
-            t.stage,
-            t.location,
-            t.resource,
-            t.request_s,
-            t.start_s,
-            t.end_s,
-            t.payload_bytes,
-            t.representation,
-            frame.ue,
-        )
-        for t in frame.steps
-    ]
-
-
 @dataclass(frozen=True)
 class DetectionRun:
     """One fault's detection at one UE (the single-fault view of a cell run)."""
@@ -94,7 +76,7 @@ def simulate_detection(spec: ScenarioSpec, scheme: str, replication: int = 0) ->
         raise _horizon_error(spec, scheme, cell.undetected)
     records: list[StageRecord] = []
     for frame in pipeline.frames:
-        records.extend(stage_records(frame))
+        records.extend(frame.steps)
     return DetectionRun(
         scheme=scheme,
         bandwidth_hz=spec.channel.uplink.bandwidth_hz,

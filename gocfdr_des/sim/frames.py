@@ -4,6 +4,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+from gocfdr_des.results.records import StageRecord
+
 
 @dataclass(eq=False)  # identity semantics: faults and frames are mutable run state
 class Fault:
@@ -17,18 +19,6 @@ class Fault:
     claimed_by: Frame | None = None  # the first admitted frame that shows it
 
 
-@dataclass
-class StepTiming:
-    stage: str
-    location: str
-    resource: str
-    request_s: float
-    start_s: float
-    end_s: float
-    payload_bytes: float | None
-    representation: str | None
-
-
 @dataclass(eq=False)
 class Frame:
     ue: int
@@ -38,7 +28,7 @@ class Frame:
     admitted_s: float | None = None
     done_s: float | None = None
     dropped: bool = False
-    steps: list[StepTiming] = field(default_factory=list)
+    steps: list[StageRecord] = field(default_factory=list)  # in completion order
     scheme: str | None = None
 
     @property

@@ -20,7 +20,8 @@ import simpy
 from gocfdr_des.channel.shared_link import Radio, SharedLink
 from gocfdr_des.detection import CostedStep
 from gocfdr_des.dists import Fixed
-from gocfdr_des.sim.frames import Fault, Frame, StepTiming
+from gocfdr_des.results.records import StageRecord
+from gocfdr_des.sim.frames import Fault, Frame
 
 
 @dataclass(frozen=True)
@@ -198,7 +199,8 @@ class UEPipeline:
                 if self.on_transfer is not None and record.end_s > record.request_s:
                     self.on_transfer(record.payload_bytes, record.end_s - record.request_s)
                 frame.steps.append(
-                    StepTiming(
+                    StageRecord(
+                        frame.index,
                         first.stage,
                         "uplink",
                         self.link.name,
@@ -207,6 +209,7 @@ class UEPipeline:
                         record.end_s,
                         costed.payload_bytes,
                         costed.representation,
+                        self.ue,
                     )
                 )
                 continue
@@ -223,7 +226,8 @@ class UEPipeline:
                     start_s = env.now
                     yield env.timeout(self._cost_s(costed))
                     frame.steps.append(
-                        StepTiming(
+                        StageRecord(
+                            frame.index,
                             costed.step.stage,
                             first.location,
                             first.location,
@@ -232,6 +236,7 @@ class UEPipeline:
                             env.now,
                             None,
                             None,
+                            self.ue,
                         )
                     )
                     request_s = env.now

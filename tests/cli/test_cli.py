@@ -167,3 +167,10 @@ def test_module_entry_point(table2_path) -> None:
         check=False,
     )
     assert bad.returncode == 2 and "Traceback" not in bad.stderr
+
+
+def test_report_on_an_incomplete_directory(tmp_path, capsys) -> None:
+    (tmp_path / "breakdown.csv").write_text("point\n0\n")
+    assert main(["report", str(tmp_path)]) == 2
+    err = capsys.readouterr().err
+    assert "missing summary.csv" in err and "Traceback" not in err

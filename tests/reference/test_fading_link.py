@@ -189,3 +189,24 @@ def test_fading_paths_agree_on_a_long_shared_transfer() -> None:
     )
     assert all(t > 0 for t in times)
     assert times[0] > 40_000_000 * 8 / BUDGET.rate_bps(24e6)
+
+
+@pytest.mark.parametrize("access", ["ofdma", "tdma"])
+@pytest.mark.parametrize("rate_mode", ["adaptive", "fixed"])
+def test_python_and_vectorised_fading_epochs_agree(monkeypatch, access, rate_mode) -> None:
+    kwargs = {"access": access, "rate_mode": rate_mode}
+    if rate_mode == "fixed":
+        kwargs["target_spectral_efficiency"] = 10.0
+    payloads = [3_000_000, 200_000, 50_000, 1_000_000]
+    starts = [0.0, 0.004, 0.0101, 0.02]
+
+    def times():
+        radios = [_fading_radio(1.0, 31 + i) for i in range(len(payloads))]
+        done = _transfer_times(kwargs, radios, payloads, starts_s=starts)
+        return done, [(r.blocks_served, r.blocks_in_outage) for r in radios]
+
+    fast, fast_blocks = times()
+    monkeypatch.setattr(SharedLink, "_fading_step", lambda self, serving, now: None)
+    vectorised, vectorised_blocks = times()
+    assert fast == pytest.approx(vectorised, rel=1e-9)
+    assert fast_blocks == vectorised_blocks
