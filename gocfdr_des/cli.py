@@ -140,7 +140,7 @@ def _cmd_report(args: argparse.Namespace) -> int:
 
 
 def _cmd_bench(args: argparse.Namespace) -> int:
-    from gocfdr_des.bench import run_all_benchmarks
+    from gocfdr_des.bench.suite import run_all_benchmarks
 
     print(run_all_benchmarks(args.simulated_s, args.repeats, args.large))
     return EXIT_OK

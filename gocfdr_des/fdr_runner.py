@@ -16,7 +16,7 @@ from typing import Any
 
 import pandas as pd
 
-from gocfdr_des.offload import offloading_thresholds
+from gocfdr_des.offloading.thresholds import offloading_thresholds
 from gocfdr_des.results import fdr_aggregate, store
 from gocfdr_des.results.point_store import PointStore, prepare_point_store
 from gocfdr_des.scenario.loader import Scenario

@@ -20,9 +20,10 @@ import numpy as np
 import pandas as pd
 
 from gocfdr_des import __version__
-from gocfdr_des.analytic import detection_latency_s, latency_curve_s
-from gocfdr_des.detection import DetectionModel
-from gocfdr_des.offload import OffloadPolicy, offloading_thresholds
+from gocfdr_des.offloading.algorithm1 import OffloadPolicy
+from gocfdr_des.offloading.latency import detection_latency_s, latency_curve_s
+from gocfdr_des.offloading.scheme_costs import DetectionModel
+from gocfdr_des.offloading.thresholds import offloading_thresholds
 from gocfdr_des.results import aggregate, store
 from gocfdr_des.results.point_store import PointStore, prepare_point_store
 from gocfdr_des.rng import stream

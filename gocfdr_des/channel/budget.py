@@ -10,9 +10,13 @@ from __future__ import annotations
 
 import math
 from dataclasses import asdict, dataclass, field
+from typing import TYPE_CHECKING
 
 from gocfdr_des.channel.fading import NakagamiPowerGain
 from gocfdr_des.channel.pathloss import path_loss_db
+
+if TYPE_CHECKING:
+    from gocfdr_des.scenario.schema import LinkConfig
 
 BITS_PER_BYTE = 8
 
@@ -125,3 +129,18 @@ class LinkBudget:
             spectral_efficiency_bps_per_hz=spectral,
             rate_bps=bandwidth_hz * spectral,
         )
+
+
+def link_budget(config: LinkConfig) -> LinkBudget:
+    """The :class:`LinkBudget` of a validated scenario link section (``channel.uplink`` or
+    ``channel.downlink``)."""
+    return LinkBudget(
+        carrier_hz=config.carrier_hz,
+        distance_m=config.distance_m,
+        tx_power_dbm=config.tx_power_dbm,
+        path_loss_model=config.path_loss,
+        noise_psd_dbm_per_hz=config.noise_psd_dbm_per_hz,
+        noise_figure_db=config.noise_figure_db,
+        fading=NakagamiPowerGain(config.fading.m, config.fading.omega),
+        check_validity=config.check_validity,
+    )

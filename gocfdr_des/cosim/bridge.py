@@ -35,10 +35,11 @@ import mujoco
 import numpy as np
 import simpy
 
+from gocfdr_des.channel.budget import link_budget
 from gocfdr_des.channel.shared_link import Radio
 from gocfdr_des.cosim.detection import Detection, detect_motion_fault, detect_task_fault
-from gocfdr_des.cosim.faults import FAULT_LEVEL, make_fault
 from gocfdr_des.cosim.faults import Fault as PhysicsFault
+from gocfdr_des.cosim.faults import make_fault
 from gocfdr_des.cosim.geometry import body_collision_geoms
 from gocfdr_des.cosim.media import EpisodeRecorder
 from gocfdr_des.cosim.recovery import (
@@ -63,7 +64,6 @@ from gocfdr_des.cosim.tasks import (
 from gocfdr_des.cosim.triplets import caption_of
 from gocfdr_des.cosim.twin import DigitalTwin
 from gocfdr_des.cosim.world import TimestepContractError, World
-from gocfdr_des.detection import link_budget
 from gocfdr_des.errors import ScenarioError
 from gocfdr_des.frameworks.plan import FrameworkPlan
 from gocfdr_des.frameworks.serving import CallCost
@@ -74,9 +74,7 @@ from gocfdr_des.sim.fdr import send_stop, serve_request
 from gocfdr_des.sim.frames import Fault
 from gocfdr_des.sim.gpu_pool import GpuPool
 from gocfdr_des.sim.ue import Admission, CameraTiming, UEPipeline
-
-RECOVERY_PRIORITY = 0
-CHECK_PRIORITY = 1
+from gocfdr_des.vocabulary import CHECK_PRIORITY, FAULT_LEVEL, RECOVERY_PRIORITY
 
 
 @dataclass

@@ -26,6 +26,7 @@ import numpy as np
 from gocfdr_des.cosim.control import APPROACH_HEIGHT_M, Pick, Place
 from gocfdr_des.cosim.scenes import HUMAN_HAND_BODY
 from gocfdr_des.cosim.tasks import EpisodeHook, PlanRunner
+from gocfdr_des.vocabulary import FAULT_LEVEL, FAULT_TYPES, FaultType
 
 __all__ = [
     "FAULT_KINDS",
@@ -37,13 +38,8 @@ __all__ = [
     "make_fault",
 ]
 
-FaultKind = Literal["object_drop", "placement_noise", "external_disturbance"]
-FAULT_KINDS: tuple[FaultKind, ...] = ("object_drop", "placement_noise", "external_disturbance")
-FAULT_LEVEL: dict[str, Literal["task", "motion"]] = {
-    "object_drop": "task",
-    "placement_noise": "task",
-    "external_disturbance": "motion",
-}
+FaultKind = FaultType
+FAULT_KINDS: tuple[FaultKind, ...] = FAULT_TYPES
 
 HUMAN_WALK_S = 0.8
 """Time the human takes to walk up and reach (or to carry a removed object away)."""

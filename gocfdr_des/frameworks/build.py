@@ -12,16 +12,17 @@ LLM replans.
 from __future__ import annotations
 
 from gocfdr_des.compute.cards import model_card
-from gocfdr_des.detection import CostedStep, DetectionModel
 from gocfdr_des.dists import Fixed
 from gocfdr_des.errors import ScenarioError
 from gocfdr_des.frameworks import prompts
 from gocfdr_des.frameworks.plan import FrameworkPlan, RecoveryPlan
 from gocfdr_des.frameworks.serving import CallCost, EdgeServing, InferenceCall
-from gocfdr_des.offload import OffloadPolicy, offloading_thresholds
+from gocfdr_des.offloading.algorithm1 import OffloadPolicy
+from gocfdr_des.offloading.scheme_costs import CostedStep, DetectionModel
+from gocfdr_des.offloading.thresholds import offloading_thresholds
 from gocfdr_des.scenario.fdr_schema import BaselineConfig, FdrConfig
 from gocfdr_des.scenario.schema import ScenarioSpec, cost_distribution, cost_mean_s
-from gocfdr_des.stages import UPLINK_STAGE, Step
+from gocfdr_des.vocabulary import UPLINK_STAGE, Step
 
 
 def _fdr(spec: ScenarioSpec) -> FdrConfig:

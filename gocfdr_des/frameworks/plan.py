@@ -11,8 +11,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from gocfdr_des.detection import CostedStep
 from gocfdr_des.frameworks.serving import CallCost, EdgeServing
+from gocfdr_des.offloading.scheme_costs import CostedStep
 
 
 @dataclass(frozen=True)

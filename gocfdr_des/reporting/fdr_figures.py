@@ -10,7 +10,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import pandas as pd
 
-from gocfdr_des.stages import FDR_CATEGORIES
+from gocfdr_des.vocabulary import FDR_CATEGORIES
 
 CATEGORY_COLOURS = {
     "detection": "#4c72b0",

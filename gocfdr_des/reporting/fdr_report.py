@@ -11,7 +11,7 @@ import pandas as pd
 from gocfdr_des.errors import ScenarioError
 from gocfdr_des.reporting.fdr_figures import gantt, row_label, stacked_breakdown
 from gocfdr_des.results import store
-from gocfdr_des.stages import FDR_CATEGORIES
+from gocfdr_des.vocabulary import FDR_CATEGORIES
 
 FDR_MD = "fdr_breakdown.md"
 FDR_TEX = "fdr_breakdown.tex"

@@ -12,7 +12,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 
-from gocfdr_des.stages import END_TO_END_STAGE, SCHEME_LABELS
+from gocfdr_des.vocabulary import END_TO_END_STAGE, SCHEME_LABELS
 
 _REGION_COLOURS = {
     "local": "#d9ead3",

@@ -23,7 +23,7 @@ from gocfdr_des.reporting.tables import (
     markdown_table,
 )
 from gocfdr_des.results import store
-from gocfdr_des.stages import END_TO_END_STAGE
+from gocfdr_des.vocabulary import END_TO_END_STAGE
 
 FIGURE_PNG = "detection_latency_vs_bandwidth.png"
 CDF_PNG = "detection_latency_cdf.png"

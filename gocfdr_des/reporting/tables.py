@@ -7,7 +7,7 @@ import math
 
 import pandas as pd
 
-from gocfdr_des.stages import (
+from gocfdr_des.vocabulary import (
     END_TO_END_STAGE,
     FRAME_WAIT_STAGE,
     QUEUEING_STAGE,

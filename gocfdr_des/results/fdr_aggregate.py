@@ -18,7 +18,7 @@ import numpy as np
 import pandas as pd
 
 from gocfdr_des.results.statistics import mean_ci, wilson_interval
-from gocfdr_des.stages import END_TO_END_STAGE, FDR_CATEGORIES
+from gocfdr_des.vocabulary import END_TO_END_STAGE, FDR_CATEGORIES
 
 LABELS = ["point", "framework", "task", "fault_type", "level", "variant", "scheme"]
 METRIC_COLUMNS: dict[str, list[str]] = {

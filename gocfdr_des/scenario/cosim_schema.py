@@ -12,9 +12,9 @@ from typing import Literal
 
 from pydantic import Field, model_validator
 
-from gocfdr_des.scenario.fdr_schema import FAULT_LEVEL, FaultType
 from gocfdr_des.scenario.quantities import DurationS
 from gocfdr_des.scenario.schema import StrictModel
+from gocfdr_des.vocabulary import FAULT_LEVEL, FaultType
 
 
 class PerceptionNoiseConfig(StrictModel):

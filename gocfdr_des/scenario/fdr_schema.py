@@ -14,17 +14,12 @@ from pydantic import Field, field_validator, model_validator
 
 from gocfdr_des.scenario.quantities import DurationS, FrequencyHz, LengthM
 from gocfdr_des.scenario.schema import FaultsConfig, StageCost, StrictModel, cost_mean_s
-
-FrameworkId = Literal["goc", "textual_constraint", "spatial_constraint"]
-FRAMEWORK_IDS: tuple[str, ...] = ("goc", "textual_constraint", "spatial_constraint")
-FaultType = Literal["object_drop", "placement_noise", "external_disturbance"]
-FAULT_TYPES: tuple[str, ...] = ("object_drop", "placement_noise", "external_disturbance")
-#: Sec. V-A: object drops and placement noise are task-level, disturbances motion-level
-FAULT_LEVEL: dict[str, str] = {
-    "object_drop": "task",
-    "placement_noise": "task",
-    "external_disturbance": "motion",
-}
+from gocfdr_des.vocabulary import (
+    FAULT_LEVEL,
+    FAULT_TYPES,
+    FaultType,
+    FrameworkId,
+)
 
 
 class Probability(StrictModel):

@@ -12,7 +12,7 @@ from gocfdr_des.scenario.errors import format_validation_error
 from gocfdr_des.scenario.loader import read_yaml
 from gocfdr_des.scenario.quantities import FrequencyHz
 from gocfdr_des.scenario.schema import StrictModel
-from gocfdr_des.stages import SchemeId
+from gocfdr_des.vocabulary import SchemeId
 
 
 class ReferenceCell(StrictModel):

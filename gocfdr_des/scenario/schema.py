@@ -23,7 +23,7 @@ from gocfdr_des.scenario.quantities import (
     PsdDbmPerHz,
     RatioDb,
 )
-from gocfdr_des.stages import DEVICE_STAGES, SCHEME_IDS, SchemeId, required_stages
+from gocfdr_des.vocabulary import DEVICE_STAGES, SCHEME_IDS, SchemeId, required_stages
 
 
 class StrictModel(BaseModel):

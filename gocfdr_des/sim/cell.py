@@ -17,10 +17,10 @@ import simpy
 
 from gocfdr_des.channel.bandwidth_profile import BandwidthProfile
 from gocfdr_des.channel.block_fading import BlockFadingGains
-from gocfdr_des.channel.budget import LinkBudget
+from gocfdr_des.channel.budget import LinkBudget, link_budget
 from gocfdr_des.channel.pathloss import shadow_fading_sigma_db
 from gocfdr_des.channel.shared_link import Radio, SharedLink
-from gocfdr_des.detection import DetectionModel, link_budget
+from gocfdr_des.offloading.scheme_costs import DetectionModel
 from gocfdr_des.rng import stream
 from gocfdr_des.scenario.schema import LinkConfig, ScenarioSpec
 from gocfdr_des.sim.frames import Fault

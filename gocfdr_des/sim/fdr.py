@@ -17,8 +17,8 @@ from dataclasses import dataclass, field
 
 import simpy
 
+from gocfdr_des.channel.budget import link_budget
 from gocfdr_des.channel.shared_link import Radio, SharedLink
-from gocfdr_des.detection import link_budget
 from gocfdr_des.frameworks.plan import FrameworkPlan
 from gocfdr_des.frameworks.serving import CallCost
 from gocfdr_des.results.records import StageRecord
@@ -28,9 +28,7 @@ from gocfdr_des.sim.cell import fault_schedule, shared_link, ue_distances_m, ue_
 from gocfdr_des.sim.frames import Fault
 from gocfdr_des.sim.gpu_pool import GpuPool
 from gocfdr_des.sim.ue import Admission, CameraTiming, UEPipeline
-
-RECOVERY_PRIORITY = 0
-CHECK_PRIORITY = 1
+from gocfdr_des.vocabulary import CHECK_PRIORITY, RECOVERY_PRIORITY
 
 
 @dataclass(eq=False)

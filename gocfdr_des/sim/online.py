@@ -23,8 +23,8 @@ import simpy
 from scipy.optimize import brentq
 
 from gocfdr_des.channel.shared_link import Radio
-from gocfdr_des.detection import DetectionModel
-from gocfdr_des.offload import offloading_thresholds
+from gocfdr_des.offloading.scheme_costs import DetectionModel
+from gocfdr_des.offloading.thresholds import offloading_thresholds
 from gocfdr_des.scenario.schema import ScenarioSpec
 from gocfdr_des.sim.cell import CellRun, build_cell
 

@@ -18,8 +18,8 @@ import numpy as np
 import simpy
 
 from gocfdr_des.channel.shared_link import Radio, SharedLink
-from gocfdr_des.detection import CostedStep
 from gocfdr_des.dists import Fixed
+from gocfdr_des.offloading.scheme_costs import CostedStep
 from gocfdr_des.results.records import StageRecord
 from gocfdr_des.sim.frames import Fault, Frame
 from gocfdr_des.sim.gpu_pool import GpuPool

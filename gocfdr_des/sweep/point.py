@@ -14,13 +14,13 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from gocfdr_des.detection import DetectionModel
 from gocfdr_des.errors import ScenarioError
+from gocfdr_des.offloading.scheme_costs import DetectionModel
 from gocfdr_des.results.statistics import precision_reached
 from gocfdr_des.scenario.schema import ScenarioSpec
 from gocfdr_des.sim.cell import CellRun
 from gocfdr_des.sim.engine import run_cell
-from gocfdr_des.stages import END_TO_END_STAGE, FRAME_WAIT_STAGE, QUEUEING_STAGE
+from gocfdr_des.vocabulary import END_TO_END_STAGE, FRAME_WAIT_STAGE, QUEUEING_STAGE
 
 
 @dataclass(frozen=True)

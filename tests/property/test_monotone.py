@@ -7,7 +7,7 @@ import itertools
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from gocfdr_des.analytic import detection_latency_s
+from gocfdr_des.offloading.latency import detection_latency_s
 from gocfdr_des.scenario import load_scenario
 from gocfdr_des.sim import simulate_detection
 

@@ -7,7 +7,7 @@ import json
 import pandas as pd
 import pytest
 
-from gocfdr_des.offload import offloading_thresholds
+from gocfdr_des.offloading.thresholds import offloading_thresholds
 from gocfdr_des.scenario import load_scenario
 
 from helpers import PAPER, PAPER_TABLE_II, REPO

@@ -8,9 +8,9 @@ from __future__ import annotations
 
 import pytest
 
-from gocfdr_des.analytic import detection_breakdown_s, detection_latency_s
-from gocfdr_des.offload import offloading_thresholds
-from gocfdr_des.payload import payloads
+from gocfdr_des.offloading.latency import detection_breakdown_s, detection_latency_s
+from gocfdr_des.offloading.payloads import payloads
+from gocfdr_des.offloading.thresholds import offloading_thresholds
 from gocfdr_des.scenario import load_scenario
 
 from helpers import PAPER_TABLE_II

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from gocfdr_des.analytic import detection_breakdown_s, detection_latency_s
+from gocfdr_des.offloading.latency import detection_breakdown_s, detection_latency_s
 from gocfdr_des.scenario import load_scenario
 from gocfdr_des.sim import simulate_detection, simulate_throughput
 

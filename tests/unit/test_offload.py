@@ -7,8 +7,9 @@ import math
 import numpy as np
 import pytest
 
-from gocfdr_des.analytic import latency_curve_s
-from gocfdr_des.offload import Crossing, OffloadPolicy, crossing_bandwidth, offloading_thresholds
+from gocfdr_des.offloading.algorithm1 import OffloadPolicy
+from gocfdr_des.offloading.latency import latency_curve_s
+from gocfdr_des.offloading.thresholds import Crossing, crossing_bandwidth, offloading_thresholds
 from gocfdr_des.runner import run
 from gocfdr_des.scenario import load_scenario
 

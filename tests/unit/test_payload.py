@@ -1,6 +1,6 @@
 from __future__ import annotations
 
-from gocfdr_des.payload import (
+from gocfdr_des.offloading.payloads import (
     edge_points_bytes,
     payloads,
     point_cloud_bytes,

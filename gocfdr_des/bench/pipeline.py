@@ -1,4 +1,4 @@
-"""Benchmark: DES throughput against a bare SimPy model of the same shape, in one run.
+"""Detection-pipeline benchmark: DES throughput against a bare SimPy model of the same shape.
 
 The bare model has a camera at the same rate with the same skip-while-busy admission, four
 stages on one resource and a transfer on a second resource; the DES runs the shipped
@@ -12,24 +12,15 @@ from __future__ import annotations
 import platform
 import time
 from collections.abc import Generator
-from importlib import resources
-from pathlib import Path
 
 import simpy
 
-from gocfdr_des.detection import DetectionModel
+from gocfdr_des.bench.scenarios import shipped_scenario
+from gocfdr_des.offloading.scheme_costs import DetectionModel
 from gocfdr_des.scenario.loader import load_scenario
 from gocfdr_des.sim.engine import simulate_throughput
 
 SCHEME = "local_motion"
-
-
-def _scenarios_dir() -> Path:
-    return Path(str(resources.files("gocfdr_des"))).parent / "scenarios"
-
-
-def _scenario_path() -> Path:
-    return _scenarios_dir() / "paper" / "table2_rgbd.yaml"
 
 
 def bare_simpy_frames(
@@ -71,7 +62,7 @@ def bare_simpy_frames(
 
 
 def run_benchmark(simulated_s: float = 2000.0, repeats: int = 3) -> str:
-    scenario = load_scenario(_scenario_path())
+    scenario = load_scenario(shipped_scenario("paper/table2_rgbd.yaml"))
     spec = scenario.points[0].spec
     model = DetectionModel(spec)
     steps = model.costed_steps(SCHEME)
@@ -101,32 +92,3 @@ def run_benchmark(simulated_s: float = 2000.0, repeats: int = 3) -> str:
             f"ratio DES / bare = {des_fps / bare_fps:.3f} (target >= 0.5)",
         ]
     )
-
-
-SWEEP_OVERRIDES = [
-    "replications.count=200",
-    "sweep.grid.channel.uplink.bandwidth={logspace: {start: 5 MHz, stop: 1 GHz, num: 16}}",
-]
-
-
-def run_all_benchmarks(simulated_s: float, repeats: int, large: bool) -> str:
-    """Every benchmark of BENCHMARKS.md, each ratio measured side by side."""
-    from gocfdr_des import bench_cell
-
-    parts = [
-        run_benchmark(simulated_s=simulated_s, repeats=repeats),
-        bench_cell.cell_benchmark(
-            _scenarios_dir() / "examples" / "factory_cell.yaml", repeats=repeats
-        ),
-        bench_cell.sweep_speedup_benchmark(
-            _scenarios_dir() / "examples" / "fading_sweep.yaml", SWEEP_OVERRIDES
-        ),
-    ]
-    from gocfdr_des import bench_cosim
-
-    parts.append(bench_cosim.cosim_benchmark(_scenarios_dir() / "paper" / "cosim_task_level.yaml"))
-    if large:
-        parts.append(
-            bench_cell.large_sweep_benchmark(_scenarios_dir() / "bench" / "fading_100x1000.yaml")
-        )
-    return "\n\n".join(parts)

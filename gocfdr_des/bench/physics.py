@@ -1,9 +1,9 @@
 """Real-time factor of the physics layer: simulated seconds per wall-clock second.
 
-``python -m gocfdr_des.cosim.bench [TASK] [--seeds N]`` runs the nominal plan of ``TASK``
+``python -m gocfdr_des.bench.physics [TASK] [--seeds N]`` runs the nominal plan of ``TASK``
 (default: the two-arm ``parcel_palletising``) with the scene graph and fault detection at
 30 Hz, and prints the real-time factor (model compilation excluded). Pin it to one core for a
-one-core figure: ``OMP_NUM_THREADS=1 taskset -c 0 python -m gocfdr_des.cosim.bench``.
+one-core figure: ``OMP_NUM_THREADS=1 taskset -c 0 python -m gocfdr_des.bench.physics``.
 """
 
 from __future__ import annotations
@@ -51,7 +51,7 @@ def measure_real_time_factor(
 
 def main(argv: list[str] | None = None) -> int:
     """Print the real-time factor of one or more seeds."""
-    parser = argparse.ArgumentParser(prog="python -m gocfdr_des.cosim.bench")
+    parser = argparse.ArgumentParser(prog="python -m gocfdr_des.bench.physics")
     parser.add_argument("task", nargs="?", default="parcel_palletising", choices=TASK_NAMES)
     parser.add_argument("--seeds", type=int, default=3)
     parser.add_argument("--sg-rate-hz", type=float, default=DEFAULT_SG_RATE_HZ)

@@ -19,8 +19,8 @@ from pathlib import Path
 import numpy as np
 import simpy
 
-from gocfdr_des.channel.budget import LinkBudget
-from gocfdr_des.detection import DetectionModel, link_budget
+from gocfdr_des.channel.budget import LinkBudget, link_budget
+from gocfdr_des.offloading.scheme_costs import DetectionModel
 from gocfdr_des.rng import stream
 from gocfdr_des.scenario.loader import load_scenario
 from gocfdr_des.sim.cell import ue_distances_m

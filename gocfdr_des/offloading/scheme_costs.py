@@ -9,25 +9,10 @@ from __future__ import annotations
 from dataclasses import dataclass
 from functools import cached_property
 
-from gocfdr_des.channel.budget import LinkBudget
-from gocfdr_des.channel.fading import NakagamiPowerGain
-from gocfdr_des.payload import Payloads, payloads
-from gocfdr_des.scenario.schema import LinkConfig, ScenarioSpec, cost_distribution, cost_mean_s
-from gocfdr_des.stages import SCHEMES, Step
-
-
-def link_budget(config: LinkConfig) -> LinkBudget:
-    """The :class:`LinkBudget` of a validated link section."""
-    return LinkBudget(
-        carrier_hz=config.carrier_hz,
-        distance_m=config.distance_m,
-        tx_power_dbm=config.tx_power_dbm,
-        path_loss_model=config.path_loss,
-        noise_psd_dbm_per_hz=config.noise_psd_dbm_per_hz,
-        noise_figure_db=config.noise_figure_db,
-        fading=NakagamiPowerGain(config.fading.m, config.fading.omega),
-        check_validity=config.check_validity,
-    )
+from gocfdr_des.channel.budget import link_budget
+from gocfdr_des.offloading.payloads import Payloads, payloads
+from gocfdr_des.scenario.schema import ScenarioSpec, cost_distribution, cost_mean_s
+from gocfdr_des.vocabulary import SCHEMES, Step
 
 
 @dataclass(frozen=True)

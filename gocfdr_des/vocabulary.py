@@ -1,4 +1,6 @@
-"""The processing stages of fault detection (paper Sec. III-C, Table II) and the schemes.
+"""The simulator's vocabulary, defined once: stages (paper Sec. III-C, Table II), the
+detection schemes (Sec. IV-C), fault types and levels (Sec. V-A), FDR-time categories
+(Sec. III-E) and edge-GPU priorities.
 
 A scheme is declarative: an ordered list of steps, each a compute stage on a device or a
 transfer on the uplink, and whether it runs for every frame or only for the frame that
@@ -115,3 +117,20 @@ def fdr_category(stage: str, before_verdict: bool) -> str:
     if before_verdict:
         return "detection"
     return _AFTER_VERDICT_CATEGORY.get(stage, "detection")
+
+
+FrameworkId = Literal["goc", "textual_constraint", "spatial_constraint"]
+FRAMEWORK_IDS: tuple[str, ...] = ("goc", "textual_constraint", "spatial_constraint")
+FaultLevel = Literal["task", "motion"]
+FaultType = Literal["object_drop", "placement_noise", "external_disturbance"]
+FAULT_TYPES: tuple[FaultType, ...] = ("object_drop", "placement_noise", "external_disturbance")
+#: Sec. V-A: object drops and placement noise are task-level, disturbances motion-level
+FAULT_LEVEL: dict[str, FaultLevel] = {
+    "object_drop": "task",
+    "placement_noise": "task",
+    "external_disturbance": "motion",
+}
+
+#: edge-GPU queue priorities (lower is served first): recovery requests ahead of checks
+RECOVERY_PRIORITY = 0
+CHECK_PRIORITY = 1

@@ -11,7 +11,7 @@ pipeline idle; the DES adds frame phase and busy pipelines on top.
 
 from __future__ import annotations
 
-from gocfdr_des.detection import DetectionModel
+from gocfdr_des.offloading.scheme_costs import DetectionModel
 from gocfdr_des.scenario.schema import ScenarioSpec
 
 
