@@ -9,8 +9,8 @@ from typing import TYPE_CHECKING, Any
 __version__ = "0.1.0"
 
 if TYPE_CHECKING:
-    from gocfdr_des.runner import RunResult
     from gocfdr_des.scenario.loader import Scenario
+    from gocfdr_des.studies.run import RunResult
 
 
 def load_scenario(path: Any, overrides: list[str] | None = None) -> Scenario:
@@ -21,8 +21,9 @@ def load_scenario(path: Any, overrides: list[str] | None = None) -> Scenario:
 
 
 def run(scenario: Any, out_dir: Any = None, **kwargs: Any) -> RunResult:
-    """Run a scenario (a path or a loaded :class:`Scenario`); see :func:`gocfdr_des.runner.run`."""
-    from gocfdr_des.runner import run as _run
+    """Run a scenario (a path or a loaded :class:`Scenario`); see
+    :func:`gocfdr_des.studies.run.run`."""
+    from gocfdr_des.studies.run import run as _run
 
     return _run(scenario, out_dir, **kwargs)
 

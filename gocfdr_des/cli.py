@@ -24,7 +24,7 @@ class _Parser(argparse.ArgumentParser):
 
 
 def _cmd_run(args: argparse.Namespace) -> int:
-    from gocfdr_des.runner import run
+    from gocfdr_des.studies.run import run
 
     executor = "dask" if args.dask else args.executor
     if args.workers is not None and args.workers < 1:
@@ -123,14 +123,14 @@ def _positive(value: float, flag: str) -> float:
 
 
 def _cmd_report(args: argparse.Namespace) -> int:
-    from gocfdr_des.reporting.fdr_report import is_cosim_run, is_fdr_run, write_fdr_reports
-    from gocfdr_des.reporting.report import write_reports
+    from gocfdr_des.studies.fdr.report import is_cosim_run, is_fdr_run, write_fdr_reports
+    from gocfdr_des.studies.latency.report import write_reports
 
     if is_fdr_run(Path(args.dir)):
         print(write_fdr_reports(Path(args.dir)))
         return EXIT_OK
     if is_cosim_run(Path(args.dir)):
-        from gocfdr_des.reporting.cosim_report import write_cosim_reports
+        from gocfdr_des.studies.cosim.report import write_cosim_reports
 
         print(write_cosim_reports(Path(args.dir)))
         return EXIT_OK

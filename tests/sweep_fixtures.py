@@ -17,7 +17,7 @@ import numpy as np
 import pandas as pd
 
 from gocfdr_des.results.point_store import PointStore
-from gocfdr_des.sweep.executors import Task, run_tasks
+from gocfdr_des.studies.executors import Task, run_tasks
 
 
 def make_tasks(

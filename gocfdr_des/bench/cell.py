@@ -134,7 +134,7 @@ def cell_benchmark(scenario_path: Path, duration_s: float = 120.0, repeats: int 
 
 
 def sweep_speedup_benchmark(scenario_path: Path, overrides: list[str]) -> str:
-    from gocfdr_des.runner import run
+    from gocfdr_des.studies.run import run
 
     walls = {}
     for label, executor, workers in (
@@ -160,7 +160,7 @@ def sweep_speedup_benchmark(scenario_path: Path, overrides: list[str]) -> str:
 
 
 def large_sweep_benchmark(scenario_path: Path, workers: int | None = None) -> str:
-    from gocfdr_des.runner import run
+    from gocfdr_des.studies.run import run
 
     scenario = load_scenario(scenario_path)
     spec = scenario.spec

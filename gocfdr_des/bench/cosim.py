@@ -36,7 +36,7 @@ def _bare_physics_rtf(task: str, seed: int) -> float:
 
 
 def cosim_benchmark(scenario: Path, seeds: int = 3) -> str:
-    from gocfdr_des.sweep.cosim_point import run_episode_row
+    from gocfdr_des.studies.cosim.point import run_episode_row
 
     pinned = _pin_one_core()
     loaded = load_scenario(scenario, ["replications.count=1"])

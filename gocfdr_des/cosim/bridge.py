@@ -15,7 +15,7 @@ One episode couples a task's physics to an FDR framework's timing:
 * at the verdict a **stop command** goes down the downlink; the robot keeps executing its
   current motion until it arrives, and then holds;
 * **recovery**: each planning round is charged the framework's edge inference time, the
-  planner (a :class:`~gocfdr_des.cosim.recovery.RecoveryPlanner`) proposes from the physics
+  planner (a :class:`~gocfdr_des.cosim.planners.recovery.RecoveryPlanner`) proposes from the physics
   state at the end of the round, GoC motion-level proposals are verified in the digital
   twin (rounds until one verifies); the command (the proposal's structured text) goes down
   the downlink, and the recovery motion runs in physics: its duration is ``t_exe``. The
@@ -28,7 +28,6 @@ simulation time. A robot-human contact is recorded as a collision.
 from __future__ import annotations
 
 from collections.abc import Generator
-from dataclasses import dataclass, field
 from typing import Any
 
 import mujoco
@@ -37,12 +36,15 @@ import simpy
 
 from gocfdr_des.channel.budget import link_budget
 from gocfdr_des.channel.shared_link import Radio
+from gocfdr_des.cosim.coupled_runner import CoupledRunner
 from gocfdr_des.cosim.detection import Detection, detect_motion_fault, detect_task_fault
 from gocfdr_des.cosim.faults import Fault as PhysicsFault
 from gocfdr_des.cosim.faults import make_fault
-from gocfdr_des.cosim.geometry import body_collision_geoms
 from gocfdr_des.cosim.media import EpisodeRecorder
-from gocfdr_des.cosim.recovery import (
+from gocfdr_des.cosim.physics.geometry import body_collision_geoms
+from gocfdr_des.cosim.physics.scenes import HUMAN_BODY, HUMAN_HAND_BODY
+from gocfdr_des.cosim.physics.world import TimestepContractError, World
+from gocfdr_des.cosim.planners.recovery import (
     Proposal,
     RecoveryContext,
     SymbolicReplanner,
@@ -50,20 +52,16 @@ from gocfdr_des.cosim.recovery import (
     context_at_stop,
 )
 from gocfdr_des.cosim.scene_graph import PerceptionNoise, SceneGraphBuilder
-from gocfdr_des.cosim.scenes import HUMAN_BODY, HUMAN_HAND_BODY
 from gocfdr_des.cosim.tasks import (
-    SETTLE_S,
-    PlanRunner,
     PlanStep,
-    StepRecord,
     check_success,
     nominal_plan,
     randomise_initial_state,
     task_spec,
 )
+from gocfdr_des.cosim.timeline import CosimResult, EpisodeTimeline
 from gocfdr_des.cosim.triplets import caption_of
 from gocfdr_des.cosim.twin import DigitalTwin
-from gocfdr_des.cosim.world import TimestepContractError, World
 from gocfdr_des.errors import ScenarioError
 from gocfdr_des.frameworks.plan import FrameworkPlan
 from gocfdr_des.frameworks.serving import CallCost
@@ -75,153 +73,6 @@ from gocfdr_des.sim.frames import Fault
 from gocfdr_des.sim.gpu_pool import GpuPool
 from gocfdr_des.sim.ue import Admission, CameraTiming, UEPipeline
 from gocfdr_des.vocabulary import CHECK_PRIORITY, FAULT_LEVEL, RECOVERY_PRIORITY
-
-
-@dataclass
-class EpisodeTimeline:
-    """What happened to the episode's fault, in simulation seconds."""
-
-    fault_kind: str | None
-    fault_level: str | None
-    fault_s: float | None = None
-    visible_s: float | None = None  # first capture whose scene graph shows it
-    verdict_s: float | None = None
-    stop_arrival_s: float | None = None
-    recovery_start_s: float | None = None  # first recovery motion starts
-    recovery_end_s: float | None = None  # last recovery motion ends (FDR end)
-    rounds: int = 0
-    attempts: int = 0
-    collision_s: float | None = None
-    collision_with: str = ""
-    execution_total_s: float = 0.0  # recovery motions (and GoC's wait for a clear path)
-    proposals: list[str] = field(default_factory=list)
-    stages: list[StageRecord] = field(default_factory=list)
-
-    @property
-    def fdr_s(self) -> float | None:
-        if self.fault_s is None or self.recovery_end_s is None:
-            return None
-        return self.recovery_end_s - self.fault_s
-
-    @property
-    def execution_s(self) -> float | None:
-        return self.execution_total_s if self.recovery_end_s is not None else None
-
-
-class CoupledRunner(PlanRunner):
-    """A :class:`PlanRunner` whose loop is a SimPy process, with recovery insertion."""
-
-    def __init__(self, episode: CosimEpisode, plan: list[PlanStep]):
-        super().__init__(episode.world, plan)
-        self.episode = episode
-        self.stop_requested = False
-        self.recovery: Proposal | None = None
-        self.delivered: tuple = ()  # expected triplets of every completed place step
-        self.finished = False
-
-    def _tick(self, hooks) -> Generator[simpy.Event, object, None]:
-        """One control tick of physics, after one control period of SimPy time."""
-        for hook in hooks:
-            hook.on_tick(self)
-        yield self.episode.env.timeout(self.world.control_period_s)
-        self.world.step_control()
-        self.episode.after_physics_step()
-
-    def _run_step(self, step: PlanStep, hooks) -> Generator[simpy.Event, object, str]:
-        self.motion = step.make(self.arms[step.robot])
-        self.episode.on_motion_start()
-        start_s = self.world.time_s
-        while True:
-            if self.stop_requested:
-                self.motion.stop()
-                break
-            for hook in hooks:
-                hook.on_tick(self)
-            if self.motion.tick():
-                break
-            yield self.episode.env.timeout(self.world.control_period_s)
-            self.world.step_control()
-            self.episode.after_physics_step()
-            if self.motion.elapsed_s > self.episode.max_step_s:
-                self.motion.stop()
-                break
-        status = self.motion.status
-        self.episode.on_step_end(self.step_index, step, status)
-        if status == "done" and step.action == "place":
-            self.delivered = tuple(dict.fromkeys((*self.delivered, *step.expected)))
-        self.records.append(
-            _record(len(self.records), step.label, start_s, self.world.time_s, status)
-        )
-        return status
-
-    def _hold(self, hooks, duration_s: float) -> Generator[simpy.Event, object, None]:
-        for arm in self.arms.values():
-            arm.command()
-        end_s = self.world.time_s + duration_s
-        while self.world.time_s < end_s - 1e-9 and not self.stop_requested:
-            yield from self._tick(hooks)
-
-    def _recover(self, hooks) -> Generator[simpy.Event, object, int | None]:
-        """Stopped: hold until the recovery command arrives (physics keeps running), run the
-        recovery motion; returns the plan index to resume from (None: given up)."""
-        episode = self.episode
-        for arm in self.arms.values():
-            arm.command()
-        while self.recovery is None and not episode.given_up:
-            yield from self._tick(hooks)
-        if self.recovery is None:
-            return None
-        proposal, self.recovery = self.recovery, None
-        self.stop_requested = False
-        if episode.timeline.recovery_start_s is None:
-            episode.timeline.recovery_start_s = self.world.time_s
-        attempt_start_s = self.world.time_s
-        for step in proposal.steps:
-            yield from self._run_step(step, hooks)
-        if proposal.steps and episode.waits_for_clear_path():
-            # the twin holds the robot at its safe waypoint until the way is free
-            for arm in self.arms.values():
-                arm.command()
-            waited_s = 0.0
-            while waited_s < episode.max_wait_s and not episode.path_clear():
-                for _ in range(10):
-                    yield from self._tick(hooks)
-                waited_s += 10 * self.world.control_period_s
-        episode.timeline.execution_total_s += self.world.time_s - attempt_start_s
-        episode.on_recovery_done(proposal)
-        return proposal.resume_step
-
-    def process(self, hooks) -> Generator[simpy.Event, object, None]:
-        """The plan, recoveries inserted where stops arrive, then a monitoring hold (the
-        checks still run, so a fault of the last step is detected and recovered) and the
-        settling hold before the success check."""
-        episode = self.episode
-        index = 0
-        while True:
-            while index < len(self.plan) and not self.stop_requested:
-                self.step_index = index
-                status = yield from self._run_step(self.plan[index], hooks)
-                if status == "done":
-                    index += 1
-            if not self.stop_requested:
-                yield from self._hold(hooks, episode.monitor_s)
-            if not self.stop_requested:
-                break
-            resume = yield from self._recover(hooks)
-            if resume is None:
-                break
-            index = resume
-        for arm in self.arms.values():
-            arm.command()
-        end_s = self.world.time_s + SETTLE_S
-        while self.world.time_s < end_s - 1e-9:
-            yield from self._tick(hooks)
-        self.finished = True
-        episode.done.succeed()
-
-
-def _record(index: int, label: str, start_s: float, end_s: float, status: str) -> StepRecord:
-    return StepRecord(index, label, start_s, end_s - start_s, status)
 
 
 class CosimEpisode:
@@ -605,14 +456,3 @@ class CosimEpisode:
             frames_captured=self.pipeline.captured,
             frames_processed=self.pipeline.processed,
         )
-
-
-@dataclass(frozen=True)
-class CosimResult:
-    success: bool
-    reasons: tuple[str, ...]
-    sim_time_s: float
-    timeline: EpisodeTimeline
-    false_alarms: int
-    frames_captured: int
-    frames_processed: int

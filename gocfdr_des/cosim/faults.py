@@ -23,8 +23,8 @@ from typing import Literal
 
 import numpy as np
 
-from gocfdr_des.cosim.control import APPROACH_HEIGHT_M, Pick, Place
-from gocfdr_des.cosim.scenes import HUMAN_HAND_BODY
+from gocfdr_des.cosim.physics.control import APPROACH_HEIGHT_M, Pick, Place
+from gocfdr_des.cosim.physics.scenes import HUMAN_HAND_BODY
 from gocfdr_des.cosim.tasks import EpisodeHook, PlanRunner
 from gocfdr_des.vocabulary import FAULT_LEVEL, FAULT_TYPES, FaultType
 

@@ -21,18 +21,18 @@ from typing import TYPE_CHECKING, Literal
 import mujoco
 import numpy as np
 
-from gocfdr_des.cosim.control import Arm, GraspSpec, Motion, MoveTo, Pick, Place
-from gocfdr_des.cosim.geometry import (
+from gocfdr_des.cosim.physics.control import Arm, GraspSpec, Motion, MoveTo, Pick, Place
+from gocfdr_des.cosim.physics.geometry import (
     body_aabb_m,
     body_collision_geoms,
     body_speed_m_s,
     geom_aabbs_m,
     tilt_rad,
 )
-from gocfdr_des.cosim.ik import ToolPose
-from gocfdr_des.cosim.robot import HOME_QPOS_RAD
+from gocfdr_des.cosim.physics.ik import ToolPose
+from gocfdr_des.cosim.physics.robot import HOME_QPOS_RAD
+from gocfdr_des.cosim.physics.world import World
 from gocfdr_des.cosim.triplets import Triplet, caption_of
-from gocfdr_des.cosim.world import World
 
 if TYPE_CHECKING:
     from gocfdr_des.cosim.detection import Detection

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from typing import Literal, NamedTuple
 
-from gocfdr_des.cosim.scenes import HUMAN_BODY, SceneLayout
+from gocfdr_des.cosim.physics.scenes import HUMAN_BODY, SceneLayout
 
 __all__ = ["RELATIONS", "Relation", "Triplet", "caption_of"]
 

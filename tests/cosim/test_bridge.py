@@ -11,7 +11,7 @@ from gocfdr_des.cosim.bridge import CosimEpisode
 from gocfdr_des.errors import ScenarioError
 from gocfdr_des.rng import stream
 from gocfdr_des.scenario import load_scenario
-from gocfdr_des.sweep.cosim_point import _plan, episode_draws, run_episode_row
+from gocfdr_des.studies.cosim.point import _plan, episode_draws, run_episode_row
 
 from helpers import PAPER
 

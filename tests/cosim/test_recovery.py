@@ -15,7 +15,9 @@ import pytest
 from gocfdr_des.cosim.detection import Detection
 from gocfdr_des.cosim.episode import DetectorHook
 from gocfdr_des.cosim.faults import HUMAN_WALK_S, ExternalDisturbance, ObjectDrop, PlacementNoise
-from gocfdr_des.cosim.recovery import (
+from gocfdr_des.cosim.physics.scenes import HUMAN_BODY, HUMAN_HAND_BODY
+from gocfdr_des.cosim.physics.world import World
+from gocfdr_des.cosim.planners.recovery import (
     Proposal,
     RecoveryContext,
     SymbolicReplanner,
@@ -24,7 +26,6 @@ from gocfdr_des.cosim.recovery import (
     recovery_plan,
 )
 from gocfdr_des.cosim.scene_graph import SceneGraphBuilder
-from gocfdr_des.cosim.scenes import HUMAN_BODY, HUMAN_HAND_BODY
 from gocfdr_des.cosim.tasks import (
     SETTLE_S,
     EpisodeHook,
@@ -43,7 +44,6 @@ from gocfdr_des.cosim.twin import (
     Verdict,
     relevant_bodies,
 )
-from gocfdr_des.cosim.world import World
 
 MAX_ROUNDS = 6
 

@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from gocfdr_des.cosim.physics.world import World
 from gocfdr_des.cosim.scene_graph import (
     HUMAN_NEAR_DISTANCE_M,
     NEAR_DISTANCE_M,
@@ -12,7 +13,6 @@ from gocfdr_des.cosim.scene_graph import (
     SceneGraphBuilder,
 )
 from gocfdr_des.cosim.triplets import Triplet
-from gocfdr_des.cosim.world import World
 
 TABLE_TOP_Z_M = 0.75
 CUBE_HALF_M = 0.025

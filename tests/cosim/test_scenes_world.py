@@ -8,8 +8,8 @@ import mujoco
 import numpy as np
 import pytest
 
-from gocfdr_des.cosim import scenes
-from gocfdr_des.cosim.world import (
+from gocfdr_des.cosim.physics import scenes
+from gocfdr_des.cosim.physics.world import (
     TimestepContractError,
     UnstablePhysicsError,
     World,

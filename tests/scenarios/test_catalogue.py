@@ -6,7 +6,7 @@ import pandas as pd
 import pytest
 
 from gocfdr_des import load_scenario, run
-from gocfdr_des.runner import FdrRunResult
+from gocfdr_des.studies.run import FdrRunResult
 
 from helpers import shipped_scenarios
 

@@ -162,7 +162,7 @@ def test_fading_thresholds_survive_unequal_replication_counts() -> None:
 
 
 def test_pooled_mean_ci_is_centred_and_needs_two_replications() -> None:
-    from gocfdr_des.results.aggregate import pooled_mean_ci
+    from gocfdr_des.studies.latency.tables import pooled_mean_ci
 
     values = pd.Series([1.0, 3.0, 2.0, 2.0, 10.0])
     reps = pd.Series([0, 0, 1, 1, 2])

@@ -9,7 +9,7 @@ from gocfdr_des.errors import ScenarioError
 from gocfdr_des.frameworks.build import framework_plan
 from gocfdr_des.scenario import load_scenario
 from gocfdr_des.sim.fdr import run_fdr
-from gocfdr_des.sweep.fdr_point import _attempt_stages, _fault_row
+from gocfdr_des.studies.fdr.point import _attempt_stages, _fault_row
 from gocfdr_des.vocabulary import FDR_CATEGORIES
 
 from helpers import PAPER

@@ -10,8 +10,8 @@ import pytest
 from gocfdr_des.offloading.algorithm1 import OffloadPolicy
 from gocfdr_des.offloading.latency import latency_curve_s
 from gocfdr_des.offloading.thresholds import Crossing, crossing_bandwidth, offloading_thresholds
-from gocfdr_des.runner import run
 from gocfdr_des.scenario import load_scenario
+from gocfdr_des.studies.run import run
 
 
 def _sign_change_bracket(bandwidths, a, b):

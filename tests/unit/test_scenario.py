@@ -176,7 +176,7 @@ def test_json_schema_lists_aliases() -> None:
 
 def test_stage_cost_distributions_in_yaml(write_scenario, tmp_path) -> None:
     from gocfdr_des.dists import Empirical, LogNormal, TruncatedNormal
-    from gocfdr_des.runner import run
+    from gocfdr_des.studies.run import run
 
     (tmp_path / "profiles" / "seg_ms.csv").write_text("ms\n28\n30\n35\n")
     (tmp_path / "profiles" / "rtx2060_goc.yaml").write_text(

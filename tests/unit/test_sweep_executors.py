@@ -17,7 +17,7 @@ from sweep_fixtures import log_lines, make_frame, make_tasks, slow_first
 
 from gocfdr_des.errors import ScenarioError
 from gocfdr_des.results.point_store import PointStore, validate_key
-from gocfdr_des.sweep.executors import Task, default_workers, run_tasks
+from gocfdr_des.studies.executors import Task, default_workers, run_tasks
 
 TESTS_DIR = Path(sweep_fixtures.__file__).resolve().parent
 

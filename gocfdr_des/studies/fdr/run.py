@@ -17,13 +17,14 @@ from typing import Any
 import pandas as pd
 
 from gocfdr_des.offloading.thresholds import offloading_thresholds
-from gocfdr_des.results import fdr_aggregate, store
+from gocfdr_des.results import store
 from gocfdr_des.results.point_store import PointStore, prepare_point_store
 from gocfdr_des.scenario.loader import Scenario
 from gocfdr_des.scenario.reference import load_reference
-from gocfdr_des.sweep.executors import Task, run_tasks
-from gocfdr_des.sweep.fdr_point import simulate_fdr_point
-from gocfdr_des.sweep.point import PointPayload
+from gocfdr_des.studies.executors import Task, run_tasks
+from gocfdr_des.studies.fdr import tables as fdr_aggregate
+from gocfdr_des.studies.fdr.point import simulate_fdr_point
+from gocfdr_des.studies.latency.point import PointPayload
 
 FDR_SUMMARY_CSV = "fdr_summary.csv"
 FDR_CALLS_CSV = "fdr_calls.csv"
@@ -111,7 +112,7 @@ def run_fdr_scenario(
         manifest["executor"] = chosen
         manifest["kind"] = "fdr"
         PointStore(out).write_manifest(manifest)
-        from gocfdr_des.reporting.fdr_report import write_fdr_reports
+        from gocfdr_des.studies.fdr.report import write_fdr_reports
 
         write_fdr_reports(out)
     return tables

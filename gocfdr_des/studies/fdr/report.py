@@ -9,8 +9,8 @@ from typing import Any
 import pandas as pd
 
 from gocfdr_des.errors import ScenarioError
-from gocfdr_des.reporting.fdr_figures import gantt, row_label, stacked_breakdown
 from gocfdr_des.results import store
+from gocfdr_des.studies.fdr.figures import gantt, row_label, stacked_breakdown
 from gocfdr_des.vocabulary import FDR_CATEGORIES
 
 FDR_MD = "fdr_breakdown.md"

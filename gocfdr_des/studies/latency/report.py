@@ -8,12 +8,6 @@ from pathlib import Path
 import pandas as pd
 
 from gocfdr_des.errors import ScenarioError
-from gocfdr_des.reporting.figures import (
-    deadline_miss_vs_bandwidth,
-    latency_cdf,
-    latency_vs_bandwidth,
-    online_timeline,
-)
 from gocfdr_des.reporting.tables import (
     breakdown_latex,
     breakdown_markdown,
@@ -23,6 +17,12 @@ from gocfdr_des.reporting.tables import (
     markdown_table,
 )
 from gocfdr_des.results import store
+from gocfdr_des.studies.latency.figures import (
+    deadline_miss_vs_bandwidth,
+    latency_cdf,
+    latency_vs_bandwidth,
+    online_timeline,
+)
 from gocfdr_des.vocabulary import END_TO_END_STAGE
 
 FIGURE_PNG = "detection_latency_vs_bandwidth.png"

@@ -21,8 +21,8 @@ from gocfdr_des.results import store
 from gocfdr_des.results.point_store import PointStore, prepare_point_store
 from gocfdr_des.scenario.loader import Scenario
 from gocfdr_des.scenario.reference import load_reference
-from gocfdr_des.sweep.cosim_point import CosimPayload, simulate_cosim_point
-from gocfdr_des.sweep.executors import Task, run_tasks
+from gocfdr_des.studies.cosim.point import CosimPayload, simulate_cosim_point
+from gocfdr_des.studies.executors import Task, run_tasks
 
 EPISODES_CSV = "cosim_episodes.csv"
 SUMMARY_CSV = "cosim_summary.csv"
@@ -53,8 +53,8 @@ def run_cosim_scenario(
     manifest: dict[str, Any],
     points: pd.DataFrame,
 ) -> dict[str, pd.DataFrame]:
-    from gocfdr_des.fdr_runner import _threshold_json
-    from gocfdr_des.results.cosim_aggregate import cosim_breakdown, cosim_summary
+    from gocfdr_des.studies.cosim.tables import cosim_breakdown, cosim_summary
+    from gocfdr_des.studies.fdr.run import _threshold_json
 
     spec = scenario.spec
     point_store = prepare_point_store(out_dir, manifest, resume)
@@ -105,7 +105,7 @@ def run_cosim_scenario(
         manifest["executor"] = chosen
         manifest["kind"] = "cosim"
         PointStore(out).write_manifest(manifest)
-        from gocfdr_des.reporting.cosim_report import write_cosim_reports
+        from gocfdr_des.studies.cosim.report import write_cosim_reports
 
         write_cosim_reports(out)
     return tables

@@ -12,10 +12,12 @@ After a detection the robot is stopped and a :class:`RecoveryPlanner` proposes w
   feedback until valid; then the interrupted motion is resumed.
 
 A :class:`Proposal` carries executable :class:`~gocfdr_des.cosim.tasks.PlanStep` s (built with
-the :mod:`~gocfdr_des.cosim.control` motions like :func:`~gocfdr_des.cosim.tasks.nominal_plan`)
+the :mod:`~gocfdr_des.cosim.physics.control` motions like
+:func:`~gocfdr_des.cosim.tasks.nominal_plan`)
 and the structured text a model would emit. :func:`recovery_plan` joins it with the rest of
 the nominal plan for a :class:`~gocfdr_des.cosim.tasks.PlanRunner`; every step of it first
-syncs its :class:`~gocfdr_des.cosim.control.Arm` with the grasp welds active in the world, so
+syncs its :class:`~gocfdr_des.cosim.physics.control.Arm` with the grasp welds active in the
+world, so
 a fresh runner (fresh arms) takes over an object held at the stop correctly.
 """
 
@@ -31,11 +33,20 @@ from typing import Literal, Protocol
 import mujoco
 import numpy as np
 
-from gocfdr_des.cosim.control import APPROACH_HEIGHT_M, Arm, GraspSpec, Motion, MoveTo, Pick, Place
 from gocfdr_des.cosim.detection import Detection
-from gocfdr_des.cosim.ik import ToolPose
-from gocfdr_des.cosim.robot import GRIPPER_CLOSED_CTRL
-from gocfdr_des.cosim.scenes import HUMAN_HAND_BODY
+from gocfdr_des.cosim.physics.control import (
+    APPROACH_HEIGHT_M,
+    Arm,
+    GraspSpec,
+    Motion,
+    MoveTo,
+    Pick,
+    Place,
+)
+from gocfdr_des.cosim.physics.ik import ToolPose
+from gocfdr_des.cosim.physics.robot import GRIPPER_CLOSED_CTRL
+from gocfdr_des.cosim.physics.scenes import HUMAN_HAND_BODY
+from gocfdr_des.cosim.physics.world import World
 from gocfdr_des.cosim.tasks import (
     Placement,
     PlanRunner,
@@ -57,7 +68,6 @@ from gocfdr_des.cosim.twin import (
     relevant_bodies,
     table_top_z_m,
 )
-from gocfdr_des.cosim.world import World
 
 __all__ = [
     "CLEARANCE_STEP_M",
@@ -739,7 +749,7 @@ class WaypointReplanner:
     :data:`REACH_MARGIN_M` inside the arm's reach; if the point above the goal does not, or
     the twin reported a reach violation, the proposal only retreats and waits there.
 
-    The waypoints execute as :class:`~gocfdr_des.cosim.control.MoveTo` motions at the
+    The waypoints execute as :class:`~gocfdr_des.cosim.physics.control.MoveTo` motions at the
     current tool yaw; the gripper and a held object are kept. The nominal plan resumes at
     the interrupted step (after it, if a pick already holds its object or a place already
     released it).

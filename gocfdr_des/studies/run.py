@@ -24,13 +24,14 @@ from gocfdr_des.offloading.algorithm1 import OffloadPolicy
 from gocfdr_des.offloading.latency import detection_latency_s, latency_curve_s
 from gocfdr_des.offloading.scheme_costs import DetectionModel
 from gocfdr_des.offloading.thresholds import offloading_thresholds
-from gocfdr_des.results import aggregate, store
+from gocfdr_des.results import store
 from gocfdr_des.results.point_store import PointStore, prepare_point_store
 from gocfdr_des.rng import stream
 from gocfdr_des.scenario.loader import Point, Scenario, load_scenario
 from gocfdr_des.scenario.reference import load_reference
-from gocfdr_des.sweep.executors import Task, run_tasks
-from gocfdr_des.sweep.point import PointPayload, simulate_point
+from gocfdr_des.studies.executors import Task, run_tasks
+from gocfdr_des.studies.latency import tables as aggregate
+from gocfdr_des.studies.latency.point import PointPayload, simulate_point
 
 BANDWIDTH_KEY = "channel.uplink.bandwidth"
 
@@ -234,9 +235,9 @@ def run(
     manifest = _manifest(scenario, executor, workers)
     if spec.fdr is not None:  # FDR time, in the DES alone or co-simulated with MuJoCo
         if spec.cosim is not None:
-            from gocfdr_des.cosim_runner import run_cosim_scenario as run_scenario
+            from gocfdr_des.studies.cosim.run import run_cosim_scenario as run_scenario
         else:
-            from gocfdr_des.fdr_runner import run_fdr_scenario as run_scenario
+            from gocfdr_des.studies.fdr.run import run_fdr_scenario as run_scenario
         tables = run_scenario(
             scenario,
             out_dir,
@@ -324,7 +325,7 @@ def run(
 
 
 def _write(scenario: Scenario, result: RunResult, out_dir: Path, manifest: dict) -> None:
-    from gocfdr_des.reporting.report import write_reports
+    from gocfdr_des.studies.latency.report import write_reports
 
     runs = store.RunStore(out_dir)
     runs.write_table(store.BREAKDOWN_CSV, result.breakdown)

@@ -114,7 +114,7 @@ def _mp_context() -> multiprocessing.context.BaseContext:
     if "forkserver" in methods:
         context = multiprocessing.get_context("forkserver")
         # workers fork from a server that has imported the simulator once
-        context.set_forkserver_preload(["gocfdr_des.sweep.point"])
+        context.set_forkserver_preload(["gocfdr_des.studies.latency.point"])
         return context
     return multiprocessing.get_context("spawn")
 
