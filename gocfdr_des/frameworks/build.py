@@ -20,8 +20,9 @@ from gocfdr_des.frameworks.serving import CallCost, EdgeServing, InferenceCall
 from gocfdr_des.offloading.algorithm1 import OffloadPolicy
 from gocfdr_des.offloading.scheme_costs import CostedStep, DetectionModel
 from gocfdr_des.offloading.thresholds import offloading_thresholds
+from gocfdr_des.scenario.base import cost_distribution, cost_mean_s
 from gocfdr_des.scenario.fdr_schema import BaselineConfig, FdrConfig
-from gocfdr_des.scenario.schema import ScenarioSpec, cost_distribution, cost_mean_s
+from gocfdr_des.scenario.schema import ScenarioSpec
 from gocfdr_des.vocabulary import UPLINK_STAGE, Step
 
 

@@ -25,8 +25,8 @@ from gocfdr_des.compute.inference import (
 from gocfdr_des.compute.tokens import TokenCounter
 from gocfdr_des.dists import LogNormal
 from gocfdr_des.errors import ScenarioError
+from gocfdr_des.scenario.base import cost_distribution
 from gocfdr_des.scenario.fdr_schema import FdrConfig
-from gocfdr_des.scenario.schema import cost_distribution
 
 
 @dataclass(frozen=True)

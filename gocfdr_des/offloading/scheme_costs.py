@@ -11,7 +11,8 @@ from functools import cached_property
 
 from gocfdr_des.channel.budget import link_budget
 from gocfdr_des.offloading.payloads import Payloads, payloads
-from gocfdr_des.scenario.schema import ScenarioSpec, cost_distribution, cost_mean_s
+from gocfdr_des.scenario.base import cost_distribution, cost_mean_s
+from gocfdr_des.scenario.schema import ScenarioSpec
 from gocfdr_des.vocabulary import SCHEMES, Step
 
 

@@ -12,8 +12,8 @@ from typing import Literal
 
 from pydantic import Field, model_validator
 
+from gocfdr_des.scenario.base import StrictModel
 from gocfdr_des.scenario.quantities import DurationS
-from gocfdr_des.scenario.schema import StrictModel
 from gocfdr_des.vocabulary import FAULT_LEVEL, FaultType
 
 

@@ -12,8 +12,8 @@ from typing import Literal
 
 from pydantic import Field, field_validator, model_validator
 
+from gocfdr_des.scenario.base import FaultsConfig, StageCost, StrictModel, cost_mean_s
 from gocfdr_des.scenario.quantities import DurationS, FrequencyHz, LengthM
-from gocfdr_des.scenario.schema import FaultsConfig, StageCost, StrictModel, cost_mean_s
 from gocfdr_des.vocabulary import (
     FAULT_LEVEL,
     FAULT_TYPES,
