@@ -1,3 +1,5 @@
+"""`python -m gocfdr_des`: the `gocfdr` command line."""
+
 import sys
 
 from gocfdr_des.cli import main

@@ -4,6 +4,9 @@
 extra file and exits 1 if any, 0 if the trees agree. ``manifest.json`` is compared without
 its provenance fields (commit, times, executor, Python version); PNG and GIF files are
 compared by their pixels, so that a changed library version stamp is not a difference.
+Wall-clock measurements (``wall_s``, ``build_s``, real-time factors) are measurements of the
+machine, not results: their CSV columns, the ``RTF`` column of Markdown tables and the
+real-time-factor sentence of a report are masked before comparing.
 """
 
 from __future__ import annotations
@@ -21,7 +24,9 @@ PROVENANCE = {
     "workers",
     "package_version",
     "source",
+    "kind",  # recorded by every study kind since the restructure
 }
+WALL_CLOCK_COLUMNS = {"wall_s", "build_s", "real_time_factor", "real_time_factor_median"}
 
 
 def _manifest(path: Path) -> dict:
@@ -36,12 +41,47 @@ def _pixels(path: Path) -> bytes:
         return b"".join(frame.convert("RGBA").tobytes() for frame in ImageSequence.Iterator(image))
 
 
+def _csv_rows(path: Path) -> list[list[str]]:
+    import csv
+
+    with path.open(newline="") as handle:
+        rows = list(csv.reader(handle))
+    if not rows:
+        return rows
+    keep = [i for i, name in enumerate(rows[0]) if name not in WALL_CLOCK_COLUMNS]
+    return [[row[i] for i in keep if i < len(row)] for row in rows]
+
+
+def _markdown_lines(path: Path) -> list[str]:
+    out, rtf_column = [], None
+    for line in path.read_text().splitlines():
+        if line.startswith("Real-time factor"):
+            continue
+        if line.startswith("|"):
+            cells = line.split("|")
+            if "RTF" in [c.strip() for c in cells]:
+                rtf_column = [c.strip() for c in cells].index("RTF")
+            if rtf_column is not None and len(cells) > rtf_column:
+                cells = cells[:rtf_column] + cells[rtf_column + 1 :]
+            line = "|".join(cells)
+        else:
+            rtf_column = None
+        out.append(line)
+    return out
+
+
 def same(a: Path, b: Path) -> bool:
+    if a.read_bytes() == b.read_bytes():
+        return True
     if a.name == "manifest.json":
         return _manifest(a) == _manifest(b)
+    if a.suffix == ".csv":
+        return _csv_rows(a) == _csv_rows(b)
+    if a.suffix == ".md":
+        return _markdown_lines(a) == _markdown_lines(b)
     if a.suffix in {".png", ".gif"}:
-        return a.read_bytes() == b.read_bytes() or _pixels(a) == _pixels(b)
-    return a.read_bytes() == b.read_bytes()
+        return _pixels(a) == _pixels(b)
+    return False
 
 
 def compare(before: Path, after: Path) -> list[str]:
