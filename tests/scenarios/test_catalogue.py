@@ -1,4 +1,7 @@
-"""Every shipped scenario validates, runs, and gives the same results for the same seed."""
+"""Every shipped scenario validates, runs, and reproduces its committed report: a run capped
+to its first replications gives exactly the committed rows of those replications (the
+committed reports ran every replication, on the process pool; these runs use other counts
+and executors, so the same seed must give the same rows whatever the count or executor)."""
 
 from __future__ import annotations
 
@@ -6,42 +9,61 @@ import pandas as pd
 import pytest
 
 from gocfdr_des import load_scenario, run
-from gocfdr_des.studies.run import FdrRunResult
 
-from helpers import shipped_scenarios
+from helpers import REPO, shipped_scenarios
+
+#: wall-clock measurements of the machine, not results
+WALL_CLOCK = ["wall_s", "build_s", "real_time_factor", "real_time_factor_median"]
+#: the per-replication table of each study kind (file, and how to read it)
+PER_REPLICATION = {
+    "latency": "samples.parquet",
+    "fdr": "fdr_samples.parquet",
+    "cosim": "cosim_episodes.csv",
+}
+
+
+def _kind(scenario) -> str:
+    if scenario.spec.fdr is None:
+        return "latency"
+    return "cosim" if scenario.spec.cosim is not None else "fdr"
+
+
+def _read(path) -> pd.DataFrame:
+    table = pd.read_parquet(path) if path.suffix == ".parquet" else pd.read_csv(path)
+    return table.drop(columns=WALL_CLOCK, errors="ignore")
+
+
+def _first_replications(table: pd.DataFrame, count: int) -> pd.DataFrame:
+    part = table[table["replication"] < count]
+    return part.sort_values(list(part.columns[: min(8, len(part.columns))]), kind="stable")
 
 
 @pytest.mark.parametrize("path", shipped_scenarios(), ids=lambda p: p.stem)
-def test_shipped_scenario_runs_reproducibly(path, tmp_path) -> None:
-    # replications are capped so CI stays fast; `make reports` runs the files as shipped
+def test_shipped_scenario_reproduces_its_committed_report(path, tmp_path) -> None:
     scenario = load_scenario(path)
-    limit = 1 if scenario.spec.cosim is not None else 4  # MuJoCo episodes cost seconds each
+    kind = _kind(scenario)
+    limit = 1 if kind == "cosim" else 4  # MuJoCo episodes cost seconds each
     cap = [] if scenario.spec.replications.count <= limit else [f"replications.count={limit}"]
-    scenario = load_scenario(path, cap)
-    # the same seed gives the same results on another executor and worker count
-    first = run(scenario, tmp_path / "a", progress=False, executor="serial")
-    if scenario.spec.cosim is not None:
-        cap.append("cosim.render.episodes=0")  # the first run rendered the media already
-    second = run(load_scenario(path, cap), tmp_path / "b", progress=False, workers=2)
-    if isinstance(first, FdrRunResult):  # wall-clock columns are measurements, not results
-        clock = ["wall_s", "build_s", "real_time_factor", "real_time_factor_median", "rendered"]
-        for table in ("breakdown", "summary"):
-            a, b = getattr(first, table), getattr(second, table)
-            pd.testing.assert_frame_equal(
-                a.drop(columns=clock, errors="ignore"), b.drop(columns=clock, errors="ignore")
-            )
-    else:
-        pd.testing.assert_frame_equal(first.breakdown, second.breakdown)
-        pd.testing.assert_frame_equal(first.summary, second.summary)
-    assert (tmp_path / "a" / "report.md").is_file()
-    if isinstance(first, FdrRunResult):
-        trace = "trace" if "trace" in first.tables else "stages"
-        pd.testing.assert_frame_equal(first.tables[trace], second.tables[trace])
-        recovered = "recovered" if "recovered" in first.summary else "successes"
-        assert first.summary[recovered].sum() > 0
-        if scenario.spec.cosim is not None:  # keyframes and a GIF were rendered headless
-            assert list((tmp_path / "a" / "media").glob("*.gif"))
-            assert list((tmp_path / "a" / "media").glob("*_fault.png"))
+    if kind == "cosim" and scenario.name != "cosim_task_level":
+        cap.append("cosim.render.episodes=0")  # one scenario's media are enough to check
+    executor = {"executor": "serial"} if kind == "cosim" else {"workers": 2}
+    out = tmp_path / "run"
+    run(load_scenario(path, cap), out, progress=False, **executor)
+    assert (out / "report.md").is_file()
+    if kind == "cosim" and "cosim.render.episodes=0" not in cap:  # rendered headless
+        assert list((out / "media").glob("*.gif"))
+        assert list((out / "media").glob("*_fault.png"))
+    committed = REPO / "reports" / path.parent.name / path.stem
+    if not committed.is_dir():
+        assert path.parent.name == "bench", f"{path} has no committed report: make reports"
         return
-    pd.testing.assert_frame_equal(first.trace, second.trace)
-    assert first.thresholds == second.thresholds
+    name = PER_REPLICATION[kind]
+    fresh = _first_replications(_read(out / name), limit)
+    expected = _first_replications(_read(committed / name), limit)
+    assert len(fresh) > 0
+    (
+        pd.testing.assert_frame_equal(
+            fresh.reset_index(drop=True), expected.reset_index(drop=True), check_exact=True
+        ),
+        f"stale report {committed}: make reports",
+    )

@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 import pytest
+import scipy.stats
 
 from gocfdr_des import load_scenario, run
 from gocfdr_des.cli import main
@@ -68,7 +69,14 @@ def test_resume_refuses_another_configuration(tmp_path, capsys) -> None:
     assert "config" in capsys.readouterr().err
 
 
-def test_precision_driven_replications_stop_early(tmp_path) -> None:
+def _relative_half_width(means_ms: np.ndarray, confidence: float = 0.95) -> float:
+    """Student-t half-width of the mean of ``means_ms`` over the mean (the stopping rule)."""
+    n = len(means_ms)
+    t = scipy.stats.t.ppf(0.5 + confidence / 2, n - 1)
+    return float(t * means_ms.std(ddof=1) / np.sqrt(n) / means_ms.mean())
+
+
+def test_precision_driven_replications_stop_at_the_first_batch_that_meets_the_target() -> None:
     overrides = [
         "replications.target_rel_half_width=0.02",
         "replications.min_count=10",
@@ -78,12 +86,26 @@ def test_precision_driven_replications_stop_early(tmp_path) -> None:
     ]
     result = run(load_scenario(FADING, overrides), None, progress=False, executor="serial")
     ends = result.summary[result.summary["stage"] == "end_to_end"].set_index("scheme")
+    samples = result.samples[result.samples["stage"] == "end_to_end"]
+    stopped_early = 0
     for scheme, row in ends.iterrows():
-        assert 10 <= row["replications"] <= 400, scheme
-        if row["replications"] < 400:
+        n = int(row["replications"])
+        assert 10 <= n <= 400 and n % 10 == 0, scheme
+        means = samples[samples["scheme"] == scheme].groupby("replication")["latency_ms"].mean()
+        means = means.sort_index().to_numpy()
+        assert len(means) == n
+        if n < 400:
+            stopped_early += 1
+            # met at n replications, not yet at the batch before (recomputed from the samples)
+            assert _relative_half_width(means) <= 0.02
+            if n > 10:
+                assert _relative_half_width(means[: n - 10]) > 0.02
             half = (row["mean_ci_high_ms"] - row["mean_ci_low_ms"]) / 2
-            assert half <= 0.02 * row["mean_ms"] * 1.0001
-    assert ends["replications"].nunique() >= 1
+            assert half == pytest.approx(_relative_half_width(means) * row["mean_ms"], rel=1e-9)
+        else:  # never met at any batch boundary before the cap
+            assert all(_relative_half_width(means[:k]) > 0.02 for k in range(10, 400, 10))
+    assert stopped_early >= 1  # at 50 MHz the noisier schemes need fewer runs than the cap
+    assert ends["replications"].nunique() > 1
 
 
 @pytest.mark.slow

@@ -132,7 +132,10 @@ def test_edge_scheme_waits_behind_a_busy_uplink(table2_path) -> None:
     assert run.detecting_frame.capture_s > detection_latency_s(spec, "edge") - 0.1
 
 
-def test_pipelining_with_more_frames_in_flight_records_queueing(table2_path) -> None:
+UE_EXTRACTION = ("segmentation", "back_projection", "sg_extraction")
+
+
+def test_pipelining_with_more_frames_in_flight_follows_lindleys_recursion(table2_path) -> None:
     spec = _spec(
         table2_path,
         "simulation.fault_time=1 s",
@@ -140,8 +143,34 @@ def test_pipelining_with_more_frames_in_flight_records_queueing(table2_path) -> 
         "camera.fps=10 Hz",
     )
     run = simulate_detection(spec, "local_task")
-    waits = [r.start_s - r.request_s for r in run.trace]
-    assert max(waits) > 0  # frames queue at the UE when several are in flight
+    # 122.74 ms of UE work per frame against a 100 ms frame period: a D/D/1 queue at the UE,
+    # with at most 3 frames in flight (later captures skipped). Lindley's recursion, by hand:
+    # service starts at max(capture, previous end); a capture is admitted while fewer than
+    # 3 admitted frames are still unfinished.
+    service_s = sum(detection_breakdown_s(spec, "local_task")[s] for s in UE_EXTRACTION)
+    holds = {}
+    for r in run.trace:
+        if r.stage in UE_EXTRACTION:
+            first = holds.setdefault(r.frame, [r.request_s, r.start_s, r.end_s])
+            first[2] = r.end_s
+    previous_end_s, unfinished, admitted = 0.0, [], []
+    for frame in run.frames:
+        unfinished = [end for end in unfinished if end > frame.capture_s + 1e-12]
+        if len(unfinished) >= 3:
+            assert frame.dropped, frame
+            continue
+        assert not frame.dropped, frame
+        if frame.frame not in holds:  # the run ended (fault detected) before its UE hold
+            break
+        start_s = max(frame.capture_s, previous_end_s)
+        request_s, start_sim_s, end_sim_s = holds[frame.frame]
+        assert request_s == pytest.approx(frame.capture_s, abs=1e-12)
+        assert start_sim_s == pytest.approx(start_s, abs=1e-9)
+        assert end_sim_s == pytest.approx(start_s + service_s, abs=1e-9)
+        previous_end_s = start_s + service_s
+        unfinished.append(frame.done_s)
+        admitted.append(start_s - frame.capture_s)
+    assert max(admitted) > 2 * (service_s - 0.1)  # the queue builds up before skipping starts
     assert run.detection_latency_s >= detection_latency_s(spec, "local_task")
 
 

@@ -218,6 +218,13 @@ def test_each_fault_type_can_have_its_own_arrival_process() -> None:
         "fdr.goc.detection_probability.task=1",
     )
     plan = framework_plan(spec)
-    cell = run_fdr(spec, plan, 0)
-    assert len(cell.outcomes) > 3  # about 12 expected in 60 s
-    assert all(o.resolved_s is not None for o in cell.outcomes)
+    counts = []
+    for replication in range(20):
+        cell = run_fdr(spec, plan, replication)
+        times = [o.root.time_s for o in cell.outcomes]
+        assert times == sorted(times) and all(0 <= t < 60 for t in times)
+        assert all(o.resolved_s is not None for o in cell.outcomes)
+        counts.append(len(cell.outcomes))
+    # Poisson(0.2 Hz x 60 s): mean 12, so the mean of 20 counts has standard error
+    # sqrt(12 / 20) = 0.77; 3.5 standard errors either side
+    assert abs(sum(counts) / len(counts) - 12.0) < 3.5 * (12.0 / 20) ** 0.5
