@@ -123,19 +123,9 @@ def _positive(value: float, flag: str) -> float:
 
 
 def _cmd_report(args: argparse.Namespace) -> int:
-    from gocfdr_des.studies.fdr.report import is_cosim_run, is_fdr_run, write_fdr_reports
-    from gocfdr_des.studies.latency.report import write_reports
+    from gocfdr_des.studies.registry import write_report
 
-    if is_fdr_run(Path(args.dir)):
-        print(write_fdr_reports(Path(args.dir)))
-        return EXIT_OK
-    if is_cosim_run(Path(args.dir)):
-        from gocfdr_des.studies.cosim.report import write_cosim_reports
-
-        print(write_cosim_reports(Path(args.dir)))
-        return EXIT_OK
-
-    print(write_reports(Path(args.dir)))
+    print(write_report(Path(args.dir)))
     return EXIT_OK
 
 

@@ -25,9 +25,8 @@ from typing import IO, Any
 import pandas as pd
 
 from gocfdr_des.errors import ScenarioError
+from gocfdr_des.results.files import MANIFEST_JSON, POINTS_DIR
 
-POINTS_DIR = "points"
-MANIFEST_JSON = "manifest.json"
 POINT_SUFFIX = ".parquet"
 TEMP_SUFFIX = ".tmp"
 MAX_KEY_LENGTH = 200

@@ -1,6 +1,7 @@
-"""The on-disk results of one run: tidy CSV tables plus JSON side files.
+"""Reading and writing one run directory: tidy CSV tables plus JSON side files.
 
-Reporting reads only these files; nothing here imports the simulator.
+Reporting reads only these files (their names are in :mod:`gocfdr_des.results.files`);
+nothing here imports the simulator.
 """
 
 from __future__ import annotations
@@ -13,21 +14,6 @@ from pathlib import Path
 from typing import Any
 
 import pandas as pd
-
-BREAKDOWN_CSV = "breakdown.csv"
-SUMMARY_CSV = "summary.csv"
-PER_UE_CSV = "per_ue.csv"
-ONLINE_CSV = "online.csv"
-WINDOWS_CSV = "online_windows.csv"
-TRACE_CSV = "trace.csv"
-SAMPLES_PARQUET = "samples.parquet"
-FRAMES_CSV = "frames.csv"
-CURVES_CSV = "curves.csv"
-LINK_BUDGET_CSV = "link_budget.csv"
-THRESHOLDS_JSON = "thresholds.json"
-MANIFEST_JSON = "manifest.json"
-SCENARIO_JSON = "scenario.resolved.json"
-REFERENCE_JSON = "reference.json"
 
 
 def _json_safe(value: Any) -> Any:

@@ -11,7 +11,7 @@ from gocfdr_des.cosim.bridge import CosimEpisode
 from gocfdr_des.errors import ScenarioError
 from gocfdr_des.rng import stream
 from gocfdr_des.scenario import load_scenario
-from gocfdr_des.studies.cosim.point import _plan, episode_draws, run_episode_row
+from gocfdr_des.studies.cosim.point import episode_draws, framework_plan_for, run_episode_row
 
 from helpers import PAPER
 
@@ -32,7 +32,7 @@ def _episode(spec, replication: int = 0) -> CosimEpisode:
     seed, kind, at_s = episode_draws(spec, replication)
     return CosimEpisode(
         spec,
-        _plan(spec, kind),
+        framework_plan_for(spec, kind),
         task=spec.fdr.task,
         seed=seed,
         fault_kind=kind,

@@ -9,7 +9,7 @@ from gocfdr_des.errors import ScenarioError
 from gocfdr_des.frameworks.build import framework_plan
 from gocfdr_des.scenario import load_scenario
 from gocfdr_des.sim.fdr import run_fdr
-from gocfdr_des.studies.fdr.point import _attempt_stages, _fault_row
+from gocfdr_des.studies.fdr.point import attempt_stages, fault_row
 from gocfdr_des.vocabulary import FDR_CATEGORIES
 
 from helpers import PAPER
@@ -26,8 +26,8 @@ def _one(spec, replication: int = 0):
     plan = framework_plan(spec)
     cell = run_fdr(spec, plan, replication)
     (outcome,) = cell.outcomes
-    stages = _attempt_stages(outcome)
-    return plan, outcome, stages, _fault_row(outcome, stages, {})
+    stages = attempt_stages(outcome)
+    return plan, outcome, stages, fault_row(outcome, stages, {})
 
 
 def _order(stages) -> list[str]:

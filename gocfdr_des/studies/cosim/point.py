@@ -46,6 +46,11 @@ def _plan(spec: ScenarioSpec, fault: str):
     return _PLANS[key][1]
 
 
+def framework_plan_for(spec: ScenarioSpec, fault: str) -> Any:
+    """The framework plan of ``spec`` for one fault kind (cached per point and kind)."""
+    return _plan(spec, fault)
+
+
 def episode_draws(spec: ScenarioSpec, replication: int) -> tuple[int, str, float]:
     """Initial-state seed, fault kind and fault time of replication ``replication``."""
     cosim = spec.cosim

@@ -12,9 +12,7 @@ import matplotlib.pyplot as plt
 import pandas as pd
 
 from gocfdr_des.errors import ScenarioError
-from gocfdr_des.results import store
-
-FIGURE_PNG = "cosim_success_fdr.png"
+from gocfdr_des.results import files, store
 
 
 def _f(value: object, digits: int = 2) -> str:
@@ -104,19 +102,18 @@ def _rendered(episodes: pd.DataFrame, media: list[Path]) -> pd.Series:
 
 def write_cosim_reports(out_dir: str | Path) -> Path:
     runs = store.RunStore(out_dir)
-    for name in ("cosim_summary.csv", "cosim_episodes.csv", store.MANIFEST_JSON):
+    for name in (files.COSIM_SUMMARY_CSV, files.COSIM_EPISODES_CSV, files.MANIFEST_JSON):
         if not runs.exists(name):
             raise ScenarioError(
                 f"not a complete co-simulation run directory: missing {name}", source=str(out_dir)
             )
-    manifest = runs.json(store.MANIFEST_JSON)
-    summary = runs.table("cosim_summary.csv")
-    episodes = runs.table("cosim_episodes.csv")
+    manifest = runs.json(files.MANIFEST_JSON)
+    summary = runs.table(files.COSIM_SUMMARY_CSV)
+    episodes = runs.table(files.COSIM_EPISODES_CSV)
     name = manifest["scenario"]
-    figure(summary, runs.path(FIGURE_PNG), f"{name}: success and FDR time (MuJoCo)")
-    media = (
-        sorted((Path(out_dir) / "media").glob("*")) if (Path(out_dir) / "media").is_dir() else []
-    )
+    figure(summary, runs.path(files.COSIM_PNG), f"{name}: success and FDR time (MuJoCo)")
+    media_dir = Path(out_dir) / files.MEDIA_DIR
+    media = sorted(media_dir.glob("*")) if media_dir.is_dir() else []
     sections = [
         f"# {name}\n",
         f"{manifest['description']}\n",
@@ -129,11 +126,11 @@ def write_cosim_reports(out_dir: str | Path) -> Path:
         "(and no robot-human contact).\n",
         "## Success and FDR time\n",
         summary_markdown(summary),
-        f"![success]({FIGURE_PNG})\n",
+        f"![success]({files.COSIM_PNG})\n",
     ]
     claims = (
-        runs.json(store.REFERENCE_JSON).get("success_claims", [])
-        if runs.exists(store.REFERENCE_JSON)
+        runs.json(files.REFERENCE_JSON).get("success_claims", [])
+        if runs.exists(files.REFERENCE_JSON)
         else []
     )
     comparison = success_comparison(summary, claims)
@@ -155,7 +152,7 @@ def write_cosim_reports(out_dir: str | Path) -> Path:
     if media:
         sections.append("## Rendered episodes (replication 0)\n")
         for path in media:
-            rel = f"media/{path.name}"
+            rel = f"{files.MEDIA_DIR}/{path.name}"
             sections.append(
                 f"![{path.stem}]({rel})"
                 if path.suffix == ".png"
@@ -169,5 +166,5 @@ def write_cosim_reports(out_dir: str | Path) -> Path:
         f"median {rtf.median():.1f}x, min {rtf.min():.1f}x over the {len(rtf)} episodes "
         "that were not rendered (all workers busy).\n"
     )
-    runs.write_text("report.md", "\n".join(sections))
-    return runs.path("report.md")
+    runs.write_text(files.REPORT_MD, "\n".join(sections))
+    return runs.path(files.REPORT_MD)

@@ -20,7 +20,7 @@ from gocfdr_des.studies.latency.point import PointPayload
 from gocfdr_des.vocabulary import FDR_CATEGORIES, fdr_category
 
 
-def _attempt_stages(outcome: FaultOutcome) -> list[dict[str, Any]]:
+def attempt_stages(outcome: FaultOutcome) -> list[dict[str, Any]]:
     """Every service and wait interval of every attempt, with its category."""
     out: list[dict[str, Any]] = []
     for attempt, fault in enumerate(outcome.attempts):
@@ -78,9 +78,10 @@ def _attempt_stages(outcome: FaultOutcome) -> list[dict[str, Any]]:
     return out
 
 
-def _fault_row(
+def fault_row(
     outcome: FaultOutcome, stages: list[dict[str, Any]], base: dict[str, Any]
 ) -> dict[str, Any]:
+    """One ``fdr_fault`` row: the fault's labels, FDR time and its category sums."""
     root = outcome.root
     first = outcome.attempts[0]
     sums = dict.fromkeys(FDR_CATEGORIES, 0.0)
@@ -141,8 +142,8 @@ def _call_rows(plan: FrameworkPlan, base: dict[str, Any]) -> list[dict[str, Any]
 def fdr_rows(cell: FdrCell, base: dict[str, Any], with_trace: bool) -> list[dict[str, Any]]:
     rows: list[dict[str, Any]] = []
     for outcome in cell.outcomes:
-        stages = _attempt_stages(outcome)
-        rows.append(_fault_row(outcome, stages, base))
+        stages = attempt_stages(outcome)
+        rows.append(fault_row(outcome, stages, base))
         if with_trace:
             rows.extend(
                 {

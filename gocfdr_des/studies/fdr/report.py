@@ -9,28 +9,16 @@ from typing import Any
 import pandas as pd
 
 from gocfdr_des.errors import ScenarioError
-from gocfdr_des.results import store
+from gocfdr_des.results import files, store
 from gocfdr_des.studies.fdr.figures import gantt, row_label, stacked_breakdown
 from gocfdr_des.vocabulary import FDR_CATEGORIES
 
-FDR_MD = "fdr_breakdown.md"
-FDR_TEX = "fdr_breakdown.tex"
-BREAKDOWN_PNG = "fdr_breakdown.png"
-GANTT_PNG = "fdr_gantt.png"
-REQUIRED = ("fdr_summary.csv", "fdr_calls.csv", "manifest.json", "scenario.resolved.json")
-
-
-def _kind(out_dir: Path) -> str | None:
-    runs = store.RunStore(out_dir)
-    return runs.json(store.MANIFEST_JSON).get("kind") if runs.exists(store.MANIFEST_JSON) else None
-
-
-def is_fdr_run(out_dir: Path) -> bool:
-    return _kind(out_dir) == "fdr"
-
-
-def is_cosim_run(out_dir: Path) -> bool:
-    return _kind(out_dir) == "cosim"
+REQUIRED = (
+    files.FDR_SUMMARY_CSV,
+    files.FDR_CALLS_CSV,
+    files.MANIFEST_JSON,
+    files.SCENARIO_JSON,
+)
 
 
 def _s(value: Any, digits: int = 3) -> str:
@@ -187,20 +175,21 @@ def write_fdr_reports(out_dir: str | Path) -> Path:
         raise ScenarioError(
             f"not a complete FDR run directory: missing {', '.join(missing)}", source=str(out_dir)
         )
-    manifest = runs.json(store.MANIFEST_JSON)
-    spec = runs.json(store.SCENARIO_JSON)
-    summary = runs.table("fdr_summary.csv")
-    calls = (
-        runs.table("fdr_calls.csv") if runs.path("fdr_calls.csv").stat().st_size else pd.DataFrame()
-    )
+    manifest = runs.json(files.MANIFEST_JSON)
+    spec = runs.json(files.SCENARIO_JSON)
+    summary = runs.table(files.FDR_SUMMARY_CSV)
+    calls = pd.DataFrame()
+    if runs.path(files.FDR_CALLS_CSV).stat().st_size:
+        calls = runs.table(files.FDR_CALLS_CSV)
     trace = pd.DataFrame()
-    if runs.exists("fdr_trace.csv") and runs.path("fdr_trace.csv").stat().st_size > 1:
-        trace = runs.table("fdr_trace.csv")
+    if runs.exists(files.FDR_TRACE_CSV) and runs.path(files.FDR_TRACE_CSV).stat().st_size > 1:
+        trace = runs.table(files.FDR_TRACE_CSV)
     name = manifest["scenario"]
-    runs.write_text(FDR_MD, breakdown_markdown(summary))
-    runs.write_text(FDR_TEX, breakdown_latex(summary))
-    stacked_breakdown(summary, runs.path(BREAKDOWN_PNG), f"{name}: FDR time breakdown")
-    has_gantt = gantt(trace, runs.path(GANTT_PNG), f"{name}: one fault, fault to recovered")
+    runs.write_text(files.FDR_MD, breakdown_markdown(summary))
+    runs.write_text(files.FDR_TEX, breakdown_latex(summary))
+    stacked_breakdown(summary, runs.path(files.FDR_BREAKDOWN_PNG), f"{name}: FDR time breakdown")
+    gantt_title = f"{name}: one fault, fault to recovered"
+    has_gantt = gantt(trace, runs.path(files.FDR_GANTT_PNG), gantt_title)
     sections = [
         f"# {name}\n",
         f"{manifest['description']}\n",
@@ -215,12 +204,12 @@ def write_fdr_reports(out_dir: str | Path) -> Path:
         "edge GPUs or admission, inference = recovery model rounds, digital twin = edge-point "
         "extraction and twin verification, execution = the recovery motion.\n",
         breakdown_markdown(summary),
-        f"![breakdown]({BREAKDOWN_PNG})\n",
+        f"![breakdown]({files.FDR_BREAKDOWN_PNG})\n",
     ]
     if has_gantt:
-        sections += ["## One fault per framework\n", f"![gantt]({GANTT_PNG})\n"]
-    if runs.exists("fdr_comparison.csv"):
-        comparison = runs.table("fdr_comparison.csv")
+        sections += ["## One fault per framework\n", f"![gantt]({files.FDR_GANTT_PNG})\n"]
+    if runs.exists(files.FDR_COMPARISON_CSV):
+        comparison = runs.table(files.FDR_COMPARISON_CSV)
         sections += [
             "## Against the paper's figures\n",
             "Relative change of the mean (negative = faster), pooled over the matching points "
@@ -235,6 +224,6 @@ def write_fdr_reports(out_dir: str | Path) -> Path:
         "## Model inputs that are assumptions\n",
         _assumptions(spec),
     ]
-    report = runs.path("report.md")
-    runs.write_text("report.md", "\n".join(sections))
+    report = runs.path(files.REPORT_MD)
+    runs.write_text(files.REPORT_MD, "\n".join(sections))
     return report

@@ -16,7 +16,7 @@ from gocfdr_des.reporting.tables import (
     format_hz,
     markdown_table,
 )
-from gocfdr_des.results import store
+from gocfdr_des.results import files, store
 from gocfdr_des.studies.latency.figures import (
     deadline_miss_vs_bandwidth,
     latency_cdf,
@@ -24,15 +24,6 @@ from gocfdr_des.studies.latency.figures import (
     online_timeline,
 )
 from gocfdr_des.vocabulary import END_TO_END_STAGE
-
-FIGURE_PNG = "detection_latency_vs_bandwidth.png"
-CDF_PNG = "detection_latency_cdf.png"
-DEADLINE_PNG = "deadline_miss_vs_bandwidth.png"
-ONLINE_PNG = "online_timeline.png"
-REPORT_MD = "report.md"
-BREAKDOWN_MD = "breakdown.md"
-BREAKDOWN_TEX = "breakdown.tex"
-COMPARISON_CSV = "comparison.csv"
 
 ASSUMPTIONS = """\
 - With `fading.mode: mean` the uplink runs at the Shannon rate of the **mean** SNR,
@@ -300,14 +291,14 @@ def write_reports(out_dir: str | Path) -> Path:
     """Write breakdown.md/.tex, comparison.csv, the figure and report.md into ``out_dir``."""
     runs = store.RunStore(out_dir)
     required = [
-        store.BREAKDOWN_CSV,
-        store.SUMMARY_CSV,
-        store.PER_UE_CSV,
-        store.THRESHOLDS_JSON,
-        store.MANIFEST_JSON,
-        store.CURVES_CSV,
-        store.LINK_BUDGET_CSV,
-        store.SAMPLES_PARQUET,
+        files.BREAKDOWN_CSV,
+        files.SUMMARY_CSV,
+        files.PER_UE_CSV,
+        files.THRESHOLDS_JSON,
+        files.MANIFEST_JSON,
+        files.CURVES_CSV,
+        files.LINK_BUDGET_CSV,
+        files.SAMPLES_PARQUET,
     ]
     missing = [name for name in required if not runs.exists(name)]
     if missing:
@@ -316,40 +307,40 @@ def write_reports(out_dir: str | Path) -> Path:
             "(run `gocfdr run SCENARIO --out DIR` first)",
             source=str(out_dir),
         )
-    breakdown = runs.table(store.BREAKDOWN_CSV)
+    breakdown = runs.table(files.BREAKDOWN_CSV)
     breakdown["representation"] = breakdown["representation"].where(
         breakdown["representation"].notna(), None
     )
-    thresholds = runs.json(store.THRESHOLDS_JSON)
+    thresholds = runs.json(files.THRESHOLDS_JSON)
     for key in ("B1_hz", "B2_hz"):
         if key in thresholds and thresholds[key] is None:
             thresholds[key] = math.inf
-    manifest = runs.json(store.MANIFEST_JSON)
-    curves = runs.table(store.CURVES_CSV)
-    budget = runs.table(store.LINK_BUDGET_CSV)
-    summary = runs.table(store.SUMMARY_CSV)
-    per_ue = runs.table(store.PER_UE_CSV)
-    samples = pd.read_parquet(runs.path(store.SAMPLES_PARQUET))
+    manifest = runs.json(files.MANIFEST_JSON)
+    curves = runs.table(files.CURVES_CSV)
+    budget = runs.table(files.LINK_BUDGET_CSV)
+    summary = runs.table(files.SUMMARY_CSV)
+    per_ue = runs.table(files.PER_UE_CSV)
+    samples = pd.read_parquet(runs.path(files.SAMPLES_PARQUET))
     samples = samples.merge(budget[["point", "bandwidth_hz"]], on="point", how="left")
 
     table_md = breakdown_markdown(breakdown)
-    runs.write_text(BREAKDOWN_MD, table_md)
-    runs.write_text(BREAKDOWN_TEX, breakdown_latex(breakdown))
+    runs.write_text(files.BREAKDOWN_MD, table_md)
+    runs.write_text(files.BREAKDOWN_TEX, breakdown_latex(breakdown))
     name = manifest["scenario"]
     latency_vs_bandwidth(
         curves,
         breakdown,
         thresholds,
-        runs.path(FIGURE_PNG),
+        runs.path(files.LATENCY_PNG),
         title=f"{name}: detection latency vs bandwidth",
         summary=summary,
     )
     replicated = int(summary["samples"].max()) > 1
     has_cdf = replicated and latency_cdf(
-        samples, runs.path(CDF_PNG), f"{name}: detection latency CDF"
+        samples, runs.path(files.CDF_PNG), f"{name}: detection latency CDF"
     )
     has_deadline = replicated and deadline_miss_vs_bandwidth(
-        summary, runs.path(DEADLINE_PNG), f"{name}: deadline-miss probability"
+        summary, runs.path(files.DEADLINE_PNG), f"{name}: deadline-miss probability"
     )
 
     sections = [
@@ -373,23 +364,23 @@ def write_reports(out_dir: str | Path) -> Path:
         "At the mean SNR (analytic model):\n",
         _thresholds_section(thresholds),
         _des_thresholds_section(thresholds),
-        f"![detection latency vs bandwidth]({FIGURE_PNG})\n",
+        f"![detection latency vs bandwidth]({files.LATENCY_PNG})\n",
         "Lines: analytic model; markers: DES means of the sweep points"
         + ("; bands: DES 5-95 % of detection latency.\n" if replicated else ".\n"),
     ]
     if has_cdf:
-        sections.append(f"![detection latency CDF]({CDF_PNG})\n")
+        sections.append(f"![detection latency CDF]({files.CDF_PNG})\n")
     if has_deadline:
-        sections.append(f"![deadline-miss probability]({DEADLINE_PNG})\n")
-    if runs.exists(store.ONLINE_CSV):
-        online = runs.table(store.ONLINE_CSV)
-        windows = runs.table(store.WINDOWS_CSV)
-        level = runs.json(store.SCENARIO_JSON)["online"]["fault_level"]
+        sections.append(f"![deadline-miss probability]({files.DEADLINE_PNG})\n")
+    if runs.exists(files.ONLINE_CSV):
+        online = runs.table(files.ONLINE_CSV)
+        windows = runs.table(files.WINDOWS_CSV)
+        level = runs.json(files.SCENARIO_JSON)["online"]["fault_level"]
         threshold = thresholds.get("B1_hz" if level == "motion" else "B2_hz")
         online_timeline(
             windows,
             threshold,
-            runs.path(ONLINE_PNG),
+            runs.path(files.ONLINE_PNG),
             f"{name}: online adaptive offloading (replication 0)",
         )
         sections += [
@@ -398,15 +389,15 @@ def write_reports(out_dir: str | Path) -> Path:
             "(adaptive) or on the true bandwidth (oracle); fixed policies never switch. "
             "Extra latency is paired fault by fault against the oracle.\n",
             _online_section(online) + "\n",
-            f"![online timeline]({ONLINE_PNG})\n",
+            f"![online timeline]({files.ONLINE_PNG})\n",
         ]
     if per_ue["ue"].nunique() > 1:
         sections += ["## Per-UE results\n", _per_ue_table(per_ue) + "\n"]
     sections += ["## Frames\n", _frames_table(breakdown) + "\n"]
-    if runs.exists(store.REFERENCE_JSON):
-        reference = runs.json(store.REFERENCE_JSON)
+    if runs.exists(files.REFERENCE_JSON):
+        reference = runs.json(files.REFERENCE_JSON)
         comparison = comparison_frame(breakdown, reference, thresholds)
-        runs.write_table(COMPARISON_CSV, comparison)
+        runs.write_table(files.COMPARISON_CSV, comparison)
         sections += [
             "## Comparison with the paper\n",
             f"Published values from {reference['source']}; the model column is computed by "
@@ -414,6 +405,6 @@ def write_reports(out_dir: str | Path) -> Path:
             comparison_markdown(comparison) + "\n",
         ]
     sections += ["## Model assumptions\n", ASSUMPTIONS]
-    path = runs.path(REPORT_MD)
-    runs.write_text(REPORT_MD, "\n".join(sections))
+    path = runs.path(files.REPORT_MD)
+    runs.write_text(files.REPORT_MD, "\n".join(sections))
     return path

@@ -1,0 +1,49 @@
+"""The file names of a run directory, defined once for the writers and the report readers."""
+
+from __future__ import annotations
+
+# every kind
+MANIFEST_JSON = "manifest.json"
+SCENARIO_JSON = "scenario.resolved.json"
+REFERENCE_JSON = "reference.json"
+THRESHOLDS_JSON = "thresholds.json"
+BREAKDOWN_CSV = "breakdown.csv"
+REPORT_MD = "report.md"
+POINTS_DIR = "points"
+
+# latency (detection latency sweeps)
+SUMMARY_CSV = "summary.csv"
+PER_UE_CSV = "per_ue.csv"
+ONLINE_CSV = "online.csv"
+WINDOWS_CSV = "online_windows.csv"
+TRACE_CSV = "trace.csv"
+SAMPLES_PARQUET = "samples.parquet"
+FRAMES_CSV = "frames.csv"
+CURVES_CSV = "curves.csv"
+LINK_BUDGET_CSV = "link_budget.csv"
+BREAKDOWN_MD = "breakdown.md"
+BREAKDOWN_TEX = "breakdown.tex"
+COMPARISON_CSV = "comparison.csv"
+LATENCY_PNG = "detection_latency_vs_bandwidth.png"
+CDF_PNG = "detection_latency_cdf.png"
+DEADLINE_PNG = "deadline_miss_vs_bandwidth.png"
+ONLINE_PNG = "online_timeline.png"
+
+# fdr (FDR time in the DES)
+FDR_SUMMARY_CSV = "fdr_summary.csv"
+FDR_CALLS_CSV = "fdr_calls.csv"
+FDR_COMPARISON_CSV = "fdr_comparison.csv"
+FDR_SAMPLES_PARQUET = "fdr_samples.parquet"
+FDR_TRACE_CSV = "fdr_trace.csv"
+FDR_BACKGROUND_CSV = "fdr_background.csv"
+FDR_MD = "fdr_breakdown.md"
+FDR_TEX = "fdr_breakdown.tex"
+FDR_BREAKDOWN_PNG = "fdr_breakdown.png"
+FDR_GANTT_PNG = "fdr_gantt.png"
+
+# cosim (MuJoCo co-simulation)
+COSIM_EPISODES_CSV = "cosim_episodes.csv"
+COSIM_SUMMARY_CSV = "cosim_summary.csv"
+COSIM_STAGES_CSV = "cosim_stages.csv"
+COSIM_PNG = "cosim_success_fdr.png"
+MEDIA_DIR = "media"

@@ -1,0 +1,70 @@
+"""What produced a run: the config hash, the git commit and the run's ``manifest.json``."""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import platform
+import subprocess
+from datetime import UTC, datetime
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+from gocfdr_des import __version__
+
+if TYPE_CHECKING:
+    from gocfdr_des.scenario.loader import Scenario
+
+
+def git_commit() -> str | None:
+    """The commit of the checkout this package runs from, or ``None`` outside one."""
+    try:
+        out = subprocess.run(
+            ["git", "rev-parse", "HEAD"],
+            capture_output=True,
+            text=True,
+            timeout=5,
+            cwd=Path(__file__).parent,
+        )
+    except (OSError, subprocess.SubprocessError):
+        return None
+    return out.stdout.strip() if out.returncode == 0 and out.stdout.strip() else None
+
+
+def config_hash(scenario: Scenario) -> str:
+    """Hash of every point's resolved spec: a resumed run must have the same one."""
+    blob = json.dumps(
+        [p.spec.model_dump(mode="json") for p in scenario.points], sort_keys=True
+    ).encode()
+    return hashlib.sha256(blob).hexdigest()[:16]
+
+
+def utc_now() -> str:
+    """The current UTC time as the manifest writes it (ISO 8601, whole seconds)."""
+    return datetime.now(UTC).isoformat(timespec="seconds")
+
+
+def manifest(scenario: Scenario, kind: str, executor: str, workers: int | None) -> dict[str, Any]:
+    """The manifest of a run of ``scenario`` as study ``kind`` (finished fields come later)."""
+    return {
+        "scenario": scenario.name,
+        "source": Path(scenario.source).as_posix(),
+        "description": scenario.spec.description,
+        "seed": scenario.spec.seed,
+        "points": len(scenario.points),
+        "swept_keys": scenario.swept_keys,
+        "config_hash": config_hash(scenario),
+        "package_version": __version__,
+        "git_commit": git_commit(),
+        "python": platform.python_version(),
+        "executor": executor,
+        "workers": workers,
+        "started_utc": utc_now(),
+        "kind": kind,
+    }
+
+
+def finish(manifest: dict[str, Any], executor: str) -> None:
+    """Record in ``manifest`` when the run finished and the executor that ran it."""
+    manifest["finished_utc"] = utc_now()
+    manifest["executor"] = executor

@@ -1,0 +1,88 @@
+"""The cosim study kind (MuJoCo co-simulation): its tasks, result tables and files.
+
+Outputs: ``breakdown.csv`` (tidy means: detection, stop, execution and ``end_to_end`` =
+FDR time, in ms), ``thresholds.json``, ``cosim_episodes.csv`` (one row per episode),
+``cosim_summary.csv`` (per point: success rate with a Wilson interval, collisions, FDR /
+detection / stop / execution times with CIs, rounds, real-time factor),
+``cosim_stages.csv``, ``media/`` (keyframes and a GIF per rendered episode),
+``cosim_success_fdr.png`` and ``report.md``.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pandas as pd
+
+from gocfdr_des.results import files
+from gocfdr_des.results.store import RunStore
+from gocfdr_des.scenario.loader import Scenario
+from gocfdr_des.scenario.schema import ScenarioSpec
+from gocfdr_des.studies import sweep
+from gocfdr_des.studies.cosim.point import CosimPayload, simulate_cosim_point
+from gocfdr_des.studies.cosim.report import write_cosim_reports
+from gocfdr_des.studies.cosim.tables import cosim_breakdown, cosim_summary
+from gocfdr_des.studies.executors import Task
+from gocfdr_des.studies.kind import FdrRunResult, StudyKind
+
+
+def matches(spec: ScenarioSpec) -> bool:
+    """A scenario with both an ``fdr`` and a ``cosim`` section."""
+    return spec.fdr is not None and spec.cosim is not None
+
+
+def render_points(scenario: Scenario) -> set[int]:
+    """Replication 0 of the first point of each framework (first task) is rendered."""
+    count = scenario.spec.cosim.render.episodes if scenario.spec.cosim else 0
+    chosen: dict[str, int] = {}
+    for point in scenario.points:
+        fdr = point.spec.fdr
+        assert fdr is not None
+        chosen.setdefault(f"{fdr.framework}/{fdr.variant}", point.index)
+    return set(list(chosen.values())[: count * len(chosen)]) if count else set()
+
+
+def tasks(scenario: Scenario, out_dir: Path | None) -> list[Task]:
+    """One task per point, in point order; rendered points write media under ``out_dir``."""
+    media = str(Path(out_dir) / files.MEDIA_DIR) if out_dir is not None else None
+    rendered = render_points(scenario) if media else set()
+    return sweep.point_tasks(
+        scenario, lambda p: CosimPayload(p.index, p.spec, media, p.index in rendered)
+    )
+
+
+def result_tables(scenario: Scenario, rows: pd.DataFrame, points: pd.DataFrame) -> FdrRunResult:
+    """Episodes (with the point columns), stages and the per-point summary."""
+    episodes = rows[rows["kind"] == "cosim_episode"].dropna(axis=1, how="all")
+    episodes = episodes.merge(points, on="point", how="left").reset_index(drop=True)
+    stages = rows[rows["kind"] == "cosim_stage"].dropna(axis=1, how="all").reset_index(drop=True)
+    return FdrRunResult(
+        {
+            "episodes": episodes,
+            "stages": stages,
+            "summary": cosim_summary(episodes, scenario.spec.statistics.confidence),
+        }
+    )
+
+
+def write(scenario: Scenario, result: FdrRunResult, out_dir: Path) -> None:
+    """Write the episode, summary, stage and breakdown tables and ``thresholds.json``."""
+    runs = RunStore(out_dir)
+    tables = result.tables
+    runs.write_table(files.COSIM_EPISODES_CSV, tables["episodes"])
+    runs.write_table(files.COSIM_SUMMARY_CSV, tables["summary"])
+    runs.write_table(files.COSIM_STAGES_CSV, tables["stages"])
+    breakdown = cosim_breakdown(tables["summary"], sweep.points_table(scenario))
+    runs.write_table(files.BREAKDOWN_CSV, breakdown)
+    runs.write_json(files.THRESHOLDS_JSON, sweep.base_thresholds(scenario))
+
+
+KIND = StudyKind(
+    name="cosim",
+    matches=matches,
+    tasks=tasks,
+    point=simulate_cosim_point,
+    tables=result_tables,
+    write=write,
+    report=write_cosim_reports,
+)

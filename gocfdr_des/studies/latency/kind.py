@@ -1,0 +1,137 @@
+"""The latency study kind (detection latency sweeps): its tasks, result tables and files."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import pandas as pd
+
+from gocfdr_des.offloading.latency import detection_latency_s
+from gocfdr_des.offloading.scheme_costs import DetectionModel
+from gocfdr_des.results import files
+from gocfdr_des.results.store import RunStore
+from gocfdr_des.scenario.loader import Scenario
+from gocfdr_des.scenario.schema import ScenarioSpec
+from gocfdr_des.studies import sweep
+from gocfdr_des.studies.executors import Task
+from gocfdr_des.studies.kind import StudyKind
+from gocfdr_des.studies.latency import tables
+from gocfdr_des.studies.latency.point import PointPayload, simulate_point
+from gocfdr_des.studies.latency.report import write_reports
+from gocfdr_des.studies.latency.thresholds import (
+    add_des_thresholds,
+    analytic_thresholds,
+    thresholds_json,
+)
+
+
+@dataclass
+class RunResult:
+    """Tables of a detection latency run (``thresholds`` is ``thresholds.json``)."""
+
+    breakdown: pd.DataFrame
+    summary: pd.DataFrame
+    per_ue: pd.DataFrame
+    samples: pd.DataFrame
+    trace: pd.DataFrame
+    frames: pd.DataFrame
+    curves: pd.DataFrame
+    link_budget: pd.DataFrame
+    thresholds: dict[str, Any]
+    online: pd.DataFrame | None = None
+    windows: pd.DataFrame | None = None
+    out_dir: Path | None = None
+
+
+def matches(spec: ScenarioSpec) -> bool:
+    """A scenario without an ``fdr`` section is a latency sweep."""
+    return spec.fdr is None
+
+
+def tasks(scenario: Scenario, out_dir: Path | None) -> list[Task]:
+    """One task per point, longest first by the analytic latency of all its schemes.
+
+    A cost proxy: the pool then ends with short points and its workers finish together.
+    """
+    trace = scenario.spec.report.trace
+    found = sweep.point_tasks(scenario, lambda p: PointPayload(p.index, p.spec, trace))
+    cost = {
+        p.index: sum(detection_latency_s(p.spec, scheme) for scheme in p.spec.schemes)
+        for p in scenario.points
+    }
+    found.sort(key=lambda task: -cost[task.index])
+    return found
+
+
+def _link_budget(scenario: Scenario, points: pd.DataFrame) -> pd.DataFrame:
+    budgets = []
+    for point in scenario.points:
+        budget = DetectionModel(point.spec).uplink.at(point.spec.channel.uplink.bandwidth_hz)
+        budgets.append({"point": point.index, **budget.as_dict()})
+    return points.merge(pd.DataFrame(budgets).drop(columns="bandwidth_hz"), on="point")
+
+
+def result_tables(scenario: Scenario, rows: pd.DataFrame, points: pd.DataFrame) -> RunResult:
+    """Breakdown, statistics, per-UE, online tables, thresholds and curves of a run."""
+    spec = scenario.spec
+    kinds = tables.split_kinds(rows)
+    faults, ues = kinds["fault"], kinds["ue"]
+    stats = spec.statistics
+    breakdown = tables.breakdown_table(faults, ues, points)
+    summary = tables.summary_table(
+        faults,
+        points,
+        deadline_s=stats.deadline_s,
+        quantiles=stats.quantiles,
+        confidence=stats.confidence,
+    )
+    per_ue = tables.per_ue_table(faults, ues, points, stats.deadline_s)
+    groups, curve_rows = analytic_thresholds(scenario)
+    online = None
+    if spec.online is not None:
+        online = tables.online_table(faults, kinds["window"], points, stats.confidence)
+    else:
+        add_des_thresholds(scenario, faults, groups)
+    return RunResult(
+        breakdown=breakdown,
+        summary=summary,
+        per_ue=per_ue,
+        samples=faults,
+        trace=kinds["trace"],
+        frames=kinds["frame"],
+        curves=pd.DataFrame(curve_rows),
+        link_budget=_link_budget(scenario, points),
+        thresholds=thresholds_json(groups),
+        online=online,
+        windows=kinds["window"],
+    )
+
+
+def write(scenario: Scenario, result: RunResult, out_dir: Path) -> None:
+    """Write the latency tables, the samples and ``thresholds.json``."""
+    runs = RunStore(out_dir)
+    runs.write_table(files.BREAKDOWN_CSV, result.breakdown)
+    runs.write_table(files.SUMMARY_CSV, result.summary)
+    runs.write_table(files.PER_UE_CSV, result.per_ue)
+    runs.write_table(files.TRACE_CSV, result.trace)
+    runs.write_table(files.FRAMES_CSV, result.frames)
+    runs.write_table(files.CURVES_CSV, result.curves)
+    runs.write_table(files.LINK_BUDGET_CSV, result.link_budget)
+    result.samples.to_parquet(runs.path(files.SAMPLES_PARQUET), index=False)
+    if result.online is not None:
+        runs.write_table(files.ONLINE_CSV, result.online)
+        runs.write_table(files.WINDOWS_CSV, result.windows)
+    runs.write_json(files.THRESHOLDS_JSON, result.thresholds)
+
+
+KIND = StudyKind(
+    name="latency",
+    matches=matches,
+    tasks=tasks,
+    point=simulate_point,
+    tables=result_tables,
+    write=write,
+    report=write_reports,
+)

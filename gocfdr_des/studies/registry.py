@@ -1,0 +1,48 @@
+"""The registered study kinds, and which kind a scenario or a run directory is.
+
+Adding a kind is one folder ``studies/<kind>/`` with a ``kind.py`` defining ``KIND`` and one
+line here.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from gocfdr_des.results import files
+from gocfdr_des.results.store import RunStore
+from gocfdr_des.scenario.schema import ScenarioSpec
+from gocfdr_des.studies.cosim.kind import KIND as COSIM
+from gocfdr_des.studies.fdr.kind import KIND as FDR
+from gocfdr_des.studies.kind import StudyKind
+from gocfdr_des.studies.latency.kind import KIND as LATENCY
+
+STUDY_KINDS: dict[str, StudyKind] = {
+    "latency": LATENCY,
+    "fdr": FDR,
+    "cosim": COSIM,
+}
+DEFAULT_KIND = "latency"  # what a run directory whose manifest names no kind is
+
+
+def kind_of(spec: ScenarioSpec) -> StudyKind:
+    """The one study kind whose ``matches`` recognises ``spec``."""
+    found = [kind for kind in STUDY_KINDS.values() if kind.matches(spec)]
+    if len(found) != 1:
+        names = ", ".join(kind.name for kind in found) or "none"
+        raise RuntimeError(f"a scenario must match exactly one study kind, not {names}")
+    return found[0]
+
+
+def kind_of_run(out_dir: Path) -> StudyKind:
+    """The study kind recorded in a run directory's manifest (older latency runs have none)."""
+    runs = RunStore(out_dir)
+    name = None
+    if runs.exists(files.MANIFEST_JSON):
+        name = runs.json(files.MANIFEST_JSON).get("kind")
+    return STUDY_KINDS.get(name or DEFAULT_KIND, STUDY_KINDS[DEFAULT_KIND])
+
+
+def write_report(out_dir: str | Path) -> Path:
+    """Rebuild the report of a run directory from its files, by the kind it records."""
+    out = Path(out_dir)
+    return kind_of_run(out).report(out)
