@@ -1,0 +1,1 @@
+"""The cosim study kind: FDR episodes co-simulated with MuJoCo."""

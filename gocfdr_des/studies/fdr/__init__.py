@@ -1,0 +1,1 @@
+"""The fdr study kind: FDR time of frameworks in the DES."""

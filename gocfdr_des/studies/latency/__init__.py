@@ -1,0 +1,1 @@
+"""The latency study kind: detection latency sweeps over the DES."""
