@@ -26,7 +26,9 @@ def _pin_one_core() -> str:
 
 
 def _bare_physics_rtf(task: str, seed: int) -> float:
-    from gocfdr_des.cosim.tasks import PlanRunner, make_world, nominal_plan
+    from gocfdr_des.cosim.runner import PlanRunner
+    from gocfdr_des.cosim.task.initial_state import make_world
+    from gocfdr_des.cosim.task.plans import nominal_plan
 
     world = make_world(task, seed)
     runner = PlanRunner(world, nominal_plan(world, task))

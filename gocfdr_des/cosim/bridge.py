@@ -44,21 +44,14 @@ from gocfdr_des.cosim.media import EpisodeRecorder
 from gocfdr_des.cosim.physics.geometry import body_collision_geoms
 from gocfdr_des.cosim.physics.scenes import HUMAN_BODY, HUMAN_HAND_BODY
 from gocfdr_des.cosim.physics.world import TimestepContractError, World
-from gocfdr_des.cosim.planners.recovery import (
-    Proposal,
-    RecoveryContext,
-    SymbolicReplanner,
-    WaypointReplanner,
-    context_at_stop,
-)
+from gocfdr_des.cosim.planners.context import Proposal, RecoveryContext, context_at_stop
+from gocfdr_des.cosim.planners.symbolic import SymbolicReplanner
+from gocfdr_des.cosim.planners.waypoint import WaypointReplanner
 from gocfdr_des.cosim.scene_graph import PerceptionNoise, SceneGraphBuilder
-from gocfdr_des.cosim.tasks import (
-    PlanStep,
-    check_success,
-    nominal_plan,
-    randomise_initial_state,
-    task_spec,
-)
+from gocfdr_des.cosim.task.initial_state import randomise_initial_state
+from gocfdr_des.cosim.task.plans import PlanStep, nominal_plan
+from gocfdr_des.cosim.task.specs import task_spec
+from gocfdr_des.cosim.task.success import check_success
 from gocfdr_des.cosim.timeline import CosimResult, EpisodeTimeline
 from gocfdr_des.cosim.triplets import caption_of
 from gocfdr_des.cosim.twin import DigitalTwin

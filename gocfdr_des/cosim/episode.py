@@ -1,4 +1,4 @@
-"""One episode of a task with faults and scene-graph fault detection (no SimPy).
+"""Plain episodes (no SimPy): the nominal plan, or a task with faults and detection.
 
 A :class:`DetectorHook` computes the scene graph every ``1 / sg_rate_hz`` simulated seconds
 (the camera / 3D-SG rate), runs the motion-level check on each graph during a motion and the
@@ -11,27 +11,72 @@ from __future__ import annotations
 
 import time
 from collections.abc import Sequence
+from dataclasses import dataclass, field
 
 import numpy as np
 
 from gocfdr_des.cosim.detection import Detection, detect_motion_fault, detect_task_fault
-from gocfdr_des.cosim.faults import Fault
+from gocfdr_des.cosim.faults import Fault, FaultEvent
+from gocfdr_des.cosim.runner import EpisodeHook, PlanRunner, StepRecord
 from gocfdr_des.cosim.scene_graph import PerceptionNoise, SceneGraph, SceneGraphBuilder
-from gocfdr_des.cosim.tasks import (
-    SETTLE_S,
-    EpisodeHook,
-    EpisodeResult,
-    PlanRunner,
-    check_success,
-    make_world,
-    nominal_plan,
-)
+from gocfdr_des.cosim.task.initial_state import make_world
+from gocfdr_des.cosim.task.plans import nominal_plan
+from gocfdr_des.cosim.task.success import SETTLE_S, check_success
 from gocfdr_des.cosim.triplets import caption_of
 
-__all__ = ["DEFAULT_SG_RATE_HZ", "DetectorHook", "run_episode"]
+__all__ = ["DEFAULT_SG_RATE_HZ", "DetectorHook", "EpisodeResult", "run_episode", "run_nominal"]
 
 DEFAULT_SG_RATE_HZ = 30.0
 """Scene-graph rate: one graph per camera frame at 30 Hz."""
+
+
+@dataclass(frozen=True)
+class EpisodeResult:
+    """Outcome of one episode.
+
+    Attributes:
+        task, seed: What was run.
+        success: Task success after settling (see
+            :func:`~gocfdr_des.cosim.task.success.check_success`).
+        reasons: Why the success check failed (empty on success).
+        sim_time_s: Simulated time at the end.
+        wall_s: Wall-clock time of the run.
+        steps: One record per executed plan step.
+        final_qpos: qpos at the end (for determinism checks).
+        detections: Faults detected (episodes with detection only).
+        faults: Faults injected (episodes with faults only).
+    """
+
+    task: str
+    seed: int
+    success: bool
+    reasons: tuple[str, ...]
+    sim_time_s: float
+    wall_s: float
+    steps: tuple[StepRecord, ...]
+    final_qpos: np.ndarray = field(repr=False)
+    detections: tuple[Detection, ...] = ()
+    faults: tuple[FaultEvent, ...] = ()
+
+
+def run_nominal(task: str, seed: int) -> EpisodeResult:
+    """Run ``task``'s nominal plan (no fault) from the initial state of ``seed``."""
+    wall0 = time.perf_counter()
+    world = make_world(task, seed)
+    runner = PlanRunner(world, nominal_plan(world, task))
+    runner.run()
+    runner.hold_all(SETTLE_S)
+    report = check_success(world, task)
+    return EpisodeResult(
+        task=task,
+        seed=seed,
+        success=report.success,
+        reasons=report.reasons,
+        sim_time_s=world.time_s,
+        wall_s=time.perf_counter() - wall0,
+        steps=tuple(runner.records),
+        final_qpos=world.data.qpos.copy(),
+    )
 
 
 class DetectorHook(EpisodeHook):

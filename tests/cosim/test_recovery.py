@@ -17,25 +17,20 @@ from gocfdr_des.cosim.episode import DetectorHook
 from gocfdr_des.cosim.faults import HUMAN_WALK_S, ExternalDisturbance, ObjectDrop, PlacementNoise
 from gocfdr_des.cosim.physics.scenes import HUMAN_BODY, HUMAN_HAND_BODY
 from gocfdr_des.cosim.physics.world import World
-from gocfdr_des.cosim.planners.recovery import (
+from gocfdr_des.cosim.planners.context import (
     Proposal,
     RecoveryContext,
-    SymbolicReplanner,
-    WaypointReplanner,
     context_at_stop,
     recovery_plan,
 )
+from gocfdr_des.cosim.planners.symbolic import SymbolicReplanner
+from gocfdr_des.cosim.planners.waypoint import WaypointReplanner
+from gocfdr_des.cosim.runner import EpisodeHook, PlanRunner
 from gocfdr_des.cosim.scene_graph import SceneGraphBuilder
-from gocfdr_des.cosim.tasks import (
-    SETTLE_S,
-    EpisodeHook,
-    PlanRunner,
-    PlanStep,
-    check_success,
-    make_world,
-    nominal_plan,
-    support_top_z_m,
-)
+from gocfdr_des.cosim.task.initial_state import make_world
+from gocfdr_des.cosim.task.plans import PlanStep, nominal_plan
+from gocfdr_des.cosim.task.predicates import support_top_z_m
+from gocfdr_des.cosim.task.success import SETTLE_S, check_success
 from gocfdr_des.cosim.triplets import Triplet
 from gocfdr_des.cosim.twin import (
     DEFAULT_OBSTACLES,

@@ -8,10 +8,12 @@ import numpy as np
 import pytest
 
 from gocfdr_des.cosim.detection import detect_motion_fault, detect_task_fault
-from gocfdr_des.cosim.episode import run_episode
+from gocfdr_des.cosim.episode import run_episode, run_nominal
 from gocfdr_des.cosim.faults import ExternalDisturbance, ObjectDrop, PlacementNoise, make_fault
 from gocfdr_des.cosim.scene_graph import SceneGraph
-from gocfdr_des.cosim.tasks import TASK_NAMES, make_world, nominal_plan, run_nominal, task_spec
+from gocfdr_des.cosim.task.initial_state import make_world
+from gocfdr_des.cosim.task.plans import nominal_plan
+from gocfdr_des.cosim.task.specs import TASK_NAMES, task_spec
 from gocfdr_des.cosim.triplets import Triplet
 
 
