@@ -67,11 +67,11 @@ from gocfdr_des.frameworks.plan import FrameworkPlan
 from gocfdr_des.frameworks.serving import CallCost
 from gocfdr_des.results.records import StageRecord
 from gocfdr_des.scenario.schema import ScenarioSpec
-from gocfdr_des.sim.cell import shared_link, ue_radio
-from gocfdr_des.sim.fdr import send_stop, serve_request
 from gocfdr_des.sim.frames import Fault
 from gocfdr_des.sim.gpu_pool import GpuPool
+from gocfdr_des.sim.recovery import send_stop, serve_request
 from gocfdr_des.sim.ue import Admission, CameraTiming, UEPipeline
+from gocfdr_des.sim.wiring import shared_link, ue_radio
 from gocfdr_des.vocabulary import CHECK_PRIORITY, FAULT_LEVEL, RECOVERY_PRIORITY
 
 

@@ -15,17 +15,14 @@ from dataclasses import dataclass
 import numpy as np
 import simpy
 
-from gocfdr_des.channel.bandwidth_profile import BandwidthProfile
-from gocfdr_des.channel.block_fading import BlockFadingGains
-from gocfdr_des.channel.budget import LinkBudget, link_budget
-from gocfdr_des.channel.pathloss import shadow_fading_sigma_db
-from gocfdr_des.channel.shared_link import Radio, SharedLink
+from gocfdr_des.channel.shared_link import SharedLink
 from gocfdr_des.offloading.scheme_costs import DetectionModel
 from gocfdr_des.rng import stream
-from gocfdr_des.scenario.schema import LinkConfig, ScenarioSpec
+from gocfdr_des.scenario.schema import ScenarioSpec
 from gocfdr_des.sim.frames import Fault
 from gocfdr_des.sim.gpu_pool import GpuPool
-from gocfdr_des.sim.ue import Admission, CameraTiming, UEPipeline
+from gocfdr_des.sim.ue import CameraTiming, UEPipeline
+from gocfdr_des.sim.wiring import UEStreams, camera_phase_s, wire_network
 
 
 def ue_distances_m(spec: ScenarioSpec, replication: int) -> list[float]:
@@ -67,56 +64,6 @@ def fault_schedule(spec: ScenarioSpec, ue: int, replication: int) -> list[Fault]
     ]
 
 
-def bandwidth_profile(link: LinkConfig, spec: ScenarioSpec, replication: int) -> BandwidthProfile:
-    config = link.bandwidth_profile
-    if config is None:
-        return BandwidthProfile.constant(link.bandwidth_hz)
-    if config.steps is not None:
-        return BandwidthProfile(tuple(config.steps.times_s), tuple(config.steps.values_hz))
-    walk = config.random_walk
-    assert walk is not None
-    return BandwidthProfile.random_walk(
-        start_hz=link.bandwidth_hz,
-        step_s=walk.step_s,
-        duration_s=spec.cell.duration_s + spec.simulation.horizon_s,
-        sigma_db=walk.sigma_db,
-        low_hz=walk.low_hz,
-        high_hz=walk.high_hz,
-        rng=stream(spec.seed, "rep", replication, "bandwidth_walk"),
-    )
-
-
-def shared_link(
-    env: simpy.Environment, link: LinkConfig, spec: ScenarioSpec, replication: int, name: str
-) -> SharedLink:
-    """The link of ``link``'s section (uplink or downlink) as a shared fluid server."""
-    return SharedLink(
-        env,
-        bandwidth_profile(link, spec, replication),
-        name=name,
-        access=link.access,
-        rate_mode=link.rate_mode,
-        target_spectral_efficiency=link.target_spectral_efficiency,
-    )
-
-
-def ue_radio(link: LinkConfig, budget: LinkBudget, spec: ScenarioSpec, ue: int, rep: int) -> Radio:
-    """UE ``ue``'s transmitter in replication ``rep``: its shadowing draw and block-fading
-    gains from its own named streams."""
-    shadow_db = 0.0
-    if link.shadowing:
-        sigma = shadow_fading_sigma_db(link.path_loss)
-        shadow_db = float(stream(spec.seed, "rep", rep, "ue", ue, "shadowing").normal(0.0, sigma))
-    gains = None
-    if link.fading.mode == "block":
-        gains = BlockFadingGains(
-            budget.fading,
-            link.fading.coherence_time_s,
-            stream(spec.seed, "rep", rep, "ue", ue, "uplink_fading"),
-        )
-    return Radio(f"ue{ue}", budget, shadowing_db=-shadow_db, gains=gains)
-
-
 @dataclass
 class CellRun:
     """A built cell: its environment, link, edge server and UE pipelines."""
@@ -152,12 +99,12 @@ def build_cell(
 ) -> CellRun:
     """Wire one replication of ``spec`` running ``scheme`` at every UE."""
     env = simpy.Environment()
-    uplink = spec.channel.uplink
-    link = shared_link(env, uplink, spec, replication, "uplink")
-    edge = GpuPool(env, spec.hardware.edge.servers)
+    distances = ue_distances_m(spec, replication)
+    net = wire_network(
+        env, spec, replication, distances, spec.hardware.edge.servers, downlink=False
+    )
     steps = DetectionModel(spec).costed_steps(scheme)
     period_s = 1.0 / spec.camera.fps_hz
-    distances = ue_distances_m(spec, replication)
     all_faults: list[Fault] = []
     detected_count = [0]
     all_detected = env.event()
@@ -169,31 +116,24 @@ def build_cell(
 
     sim = spec.simulation
     ues = []
-    for ue, distance_m in enumerate(distances):
-        budget = link_budget(uplink.model_copy(update={"distance_m": distance_m}))
-        camera_rng = stream(spec.seed, "rep", replication, "ue", ue, "camera")
-        phase_s = camera_rng.uniform(0.0, period_s) if spec.camera.random_phase else 0.0
+    for ue in range(len(distances)):
+        streams = UEStreams.named(spec, replication, ue)
+        phase_s = camera_phase_s(spec, period_s, streams.camera)
         faults = fault_schedule(spec, ue, replication) if faults_enabled else []
         all_faults.extend(faults)
+        camera = CameraTiming(
+            period_s,
+            spec.camera.first_capture_s + phase_s,
+            spec.camera.jitter_s,
+            spec.camera.trigger,
+        )
         ues.append(
-            UEPipeline(
-                env,
+            net.pipeline(
                 ue,
                 steps,
-                link=link,
-                radio=ue_radio(uplink, budget, spec, ue, replication),
-                edge=edge,
-                camera=CameraTiming(
-                    period_s,
-                    spec.camera.first_capture_s + phase_s,
-                    spec.camera.jitter_s,
-                    spec.camera.trigger,
-                ),
-                admission=Admission(sim.frame_policy, sim.queue_capacity, sim.max_in_flight),
-                faults=faults,
-                cost_rng=stream(spec.seed, "rep", replication, "ue", ue, "stage_costs"),
-                camera_rng=camera_rng,
-                ue_servers=spec.hardware.ue.servers,
+                camera,
+                streams,
+                faults,
                 edge_priority=spec.cell.edge_queue == "priority",
                 record_frames=record_frames,
                 on_detect=on_detect,
@@ -206,4 +146,4 @@ def build_cell(
         env.process(pipeline.run_camera(stop_s))
     if not all_faults:
         all_detected = env.event()  # never fires: run to stop_s
-    return CellRun(env, link, edge, ues, all_faults, distances, stop_s, all_detected)
+    return CellRun(env, net.uplink, net.gpus, ues, all_faults, distances, stop_s, all_detected)

@@ -17,18 +17,19 @@ from dataclasses import dataclass, field
 
 import simpy
 
-from gocfdr_des.channel.budget import link_budget
-from gocfdr_des.channel.shared_link import Radio, SharedLink
+from gocfdr_des.channel.shared_link import SharedLink
 from gocfdr_des.frameworks.plan import FrameworkPlan
 from gocfdr_des.frameworks.serving import CallCost
 from gocfdr_des.results.records import StageRecord
 from gocfdr_des.rng import stream
 from gocfdr_des.scenario.schema import ScenarioSpec
-from gocfdr_des.sim.cell import fault_schedule, shared_link, ue_distances_m, ue_radio
+from gocfdr_des.sim.cell import fault_schedule, ue_distances_m
 from gocfdr_des.sim.frames import Fault
 from gocfdr_des.sim.gpu_pool import GpuPool
-from gocfdr_des.sim.ue import Admission, CameraTiming, UEPipeline
-from gocfdr_des.vocabulary import CHECK_PRIORITY, RECOVERY_PRIORITY
+from gocfdr_des.sim.recovery import Attempt, RecoveryProtocol, Verdict, execution_record
+from gocfdr_des.sim.ue import CameraTiming, UEPipeline
+from gocfdr_des.sim.wiring import UEStreams, camera_phase_s, wire_network
+from gocfdr_des.vocabulary import CHECK_PRIORITY
 
 
 @dataclass(eq=False)
@@ -66,58 +67,18 @@ class FdrCell:
         self.env.run(until=simpy.AnyOf(self.env, [self.all_done, self.env.timeout(self.stop_s)]))
 
 
-def send_stop(
-    downlink: SharedLink, radio: Radio, stop_bytes: int, ue: int
-) -> Generator[simpy.Event, object, StageRecord]:
-    """The emergency-stop command down the downlink, as the stage record of its transfer."""
-    record = yield from downlink.transfer(radio, stop_bytes)
-    return StageRecord(
-        -1,
-        "stop_command",
-        "downlink",
-        "downlink",
-        record.request_s,
-        record.start_s,
-        record.end_s,
-        stop_bytes,
-        "stop_command",
-        ue,
-    )
+class _ModelledRecovery:
+    """The DES's recovery strategy (one instance per cell, shared by its UEs): modelled
+    teacher calls, verification outcomes, execution times and success probabilities; a
+    failed attempt leaves a new fault of the same level at the end of its motion."""
 
-
-def serve_request(
-    env: simpy.Environment, gpus: GpuPool, cost: CallCost, rng, priority: int
-) -> Generator[simpy.Event, object, tuple[float, float]]:
-    """Serve one inference request: on its tensor-parallel group of edge GPUs (queued by
-    ``priority``), or remotely for an API model; returns (request time, start time)."""
-    request_s = env.now
-    if cost.remote:
-        yield env.timeout(cost.sample_s(rng))
-        return request_s, request_s
-    with gpus.request(cost.gpus, priority) as grant:
-        yield grant
-        start_s = env.now
-        yield env.timeout(cost.sample_s(rng))
-    return request_s, start_s
-
-
-class _Recovery:
-    """Recovery processes of one cell (one instance, shared by its UEs)."""
-
-    def __init__(
-        self,
-        cell: FdrCell,
-        spec: ScenarioSpec,
-        replication: int,
-        down_radios: list[Radio],
-        max_attempts: int,
-    ):
+    def __init__(self, cell: FdrCell, protocol: RecoveryProtocol, max_attempts: int):
         self.cell = cell
-        self.spec = spec
-        self.rng = stream(spec.seed, "rep", replication, "recovery")
-        self.down_radios = down_radios
+        self.protocol = protocol
+        self.rng = protocol.rng
         self.max_attempts = max_attempts
         self.outcome_of: dict[int, FaultOutcome] = {}
+        self.fault_of: dict[int, tuple[Fault, int]] = {}  # by attempt: its fault and index
 
     def track(self, outcome: FaultOutcome, fault: Fault) -> None:
         outcome.attempts.append(fault)
@@ -129,109 +90,51 @@ class _Recovery:
 
     def on_detect(self, fault: Fault) -> None:
         """The flagging frame is done (on-fault uplink included): recovery starts."""
-        self.cell.env.process(self._recover(fault))
+        outcome = self.outcome_of[id(fault)]
+        assert fault.frame is not None
+        attempt = Attempt(ue=fault.ue, frame=fault.frame.index, tally=outcome)
+        self.fault_of[id(attempt)] = (fault, len(outcome.attempts) - 1)
+        self.cell.env.process(self.protocol.recover(self, attempt))
 
     def _stop(self, fault: Fault) -> Generator[simpy.Event, object, None]:
-        outcome = self.outcome_of[id(fault)]
-        radio = self.down_radios[fault.ue]
-        record = yield from send_stop(
-            self.cell.downlink, radio, self.cell.plan.stop_bytes, fault.ue
-        )
-        outcome.stop_records.append(record)
+        record = yield from self.protocol.stop(fault.ue)
+        self.outcome_of[id(fault)].stop_records.append(record)
 
-    def _call(
-        self, cost: CallCost, stage: str, frame: int, ue: int, out: list[StageRecord]
-    ) -> Generator[simpy.Event, object, None]:
-        request_s, start_s = yield from serve_request(
-            self.cell.env, self.cell.gpus, cost, self.rng, RECOVERY_PRIORITY
-        )
-        location = "api" if cost.remote else "edge"
-        out.append(
-            StageRecord(
-                frame,
-                stage,
-                location,
-                cost.call.model,
-                request_s,
-                start_s,
-                self.cell.env.now,
-                None,
-                cost.call.model,
-                ue,
-            )
-        )
+    def prepare(self, attempt: Attempt) -> Generator[simpy.Event, object, None]:
+        yield from ()
 
-    def _recover(self, fault: Fault) -> Generator[simpy.Event, object, None]:
-        env, plan, rng = self.cell.env, self.cell.plan.recovery, self.rng
+    def propose(
+        self, protocol: RecoveryProtocol, attempt: Attempt
+    ) -> Generator[simpy.Event, object, bool]:
+        """An invalid output (with its probability) goes to the teacher model."""
+        plan = protocol.plan
+        if plan.teacher is not None and self.rng.random() < plan.invalid_output_probability:
+            self.outcome_of[id(self.fault_of[id(attempt)][0])].teacher_calls += 1
+            yield from protocol.call(plan.teacher, "teacher_inference", attempt)
+        return True
+
+    def verify(
+        self, attempt: Attempt, duration_s: float
+    ) -> Generator[simpy.Event, object, Verdict]:
+        yield self.cell.env.timeout(duration_s)
+        return Verdict(self.rng.random() < self.protocol.plan.round_success_probability)
+
+    def command_bytes(self, attempt: Attempt) -> int:
+        return self.protocol.plan.command_bytes
+
+    def execute(self, attempt: Attempt) -> Generator[simpy.Event, object, None]:
+        env, plan = self.cell.env, self.protocol.plan
+        fault, index = self.fault_of.pop(id(attempt))
         outcome = self.outcome_of[id(fault)]
-        attempt = len(outcome.attempts) - 1
-        frame = fault.frame
-        assert frame is not None
-        out: list[StageRecord] = []
-        verified = False
-        for cost in plan.rounds:
-            outcome.rounds += 1
-            yield from self._call(cost, "inference", frame.index, fault.ue, out)
-            if plan.teacher is not None and rng.random() < plan.invalid_output_probability:
-                outcome.teacher_calls += 1
-                yield from self._call(plan.teacher, "teacher_inference", frame.index, fault.ue, out)
-            if not plan.verify:
-                break
-            start_s = env.now
-            yield env.timeout(plan.verification_s)
-            out.append(
-                StageRecord(
-                    frame.index,
-                    "dt_verification",
-                    "edge",
-                    "digital_twin",
-                    start_s,
-                    start_s,
-                    env.now,
-                    None,
-                    None,
-                    fault.ue,
-                )
-            )
-            if rng.random() < plan.round_success_probability:
-                verified = True
-                break
-        record = yield from self.cell.downlink.transfer(
-            self.down_radios[fault.ue], plan.command_bytes
-        )
-        out.append(
-            StageRecord(
-                frame.index,
-                "downlink",
-                "downlink",
-                "downlink",
-                record.request_s,
-                record.start_s,
-                record.end_s,
-                plan.command_bytes,
-                "recovery_command",
-                fault.ue,
-            )
-        )
         start_s = env.now
-        yield env.timeout(float(plan.execution.sample(rng)))
-        out.append(
-            StageRecord(
-                frame.index,
-                "execution",
-                "robot",
-                f"robot@ue{fault.ue}",
-                start_s,
-                start_s,
-                env.now,
-                None,
-                None,
-                fault.ue,
-            )
+        yield env.timeout(float(plan.execution.sample(self.rng)))
+        attempt.records.append(
+            execution_record(fault.ue, attempt.frame, f"robot@ue{fault.ue}", start_s, env.now)
         )
-        outcome.records.extend((attempt, r) for r in out)
+        outcome.records.extend((index, r) for r in attempt.records)
+        verified = attempt.verified
         p = plan.verified_success_probability if verified else plan.unverified_success_probability
-        if rng.random() < p:
+        if self.rng.random() < p:
             outcome.resolved_s = env.now
         elif len(outcome.attempts) < self.max_attempts:
             pipeline = self.cell.ues[fault.ue]
@@ -259,16 +162,16 @@ def _per_motion(
             yield env.timeout(cost.mean_s)
         cell.background.append(
             StageRecord(
-                index,
-                "constraint_generation",
-                "edge",
-                cost.call.model,
-                request_s,
-                start_s,
-                env.now,
-                None,
-                None,
-                ue,
+                frame=index,
+                stage="constraint_generation",
+                location="edge",
+                resource=cost.call.model,
+                request_s=request_s,
+                start_s=start_s,
+                end_s=env.now,
+                payload_bytes=None,
+                representation=None,
+                ue=ue,
             )
         )
         index += 1
@@ -288,55 +191,48 @@ def build_fdr_cell(spec: ScenarioSpec, plan: FrameworkPlan, replication: int = 0
     """Wire one replication of the point's framework at every UE of the cell."""
     assert spec.fdr is not None  # the caller checked
     env = simpy.Environment()
-    up_cfg, down_cfg = spec.channel.uplink, spec.channel.downlink or spec.channel.uplink
-    uplink = shared_link(env, up_cfg, spec, replication, "uplink")
-    downlink = shared_link(env, down_cfg, spec, replication, "downlink")
-    gpus = GpuPool(env, spec.fdr.serving.gpus)
     distances = ue_distances_m(spec, replication)
+    net = wire_network(env, spec, replication, distances, spec.fdr.serving.gpus, downlink=True)
+    assert net.downlink is not None
     sim = spec.simulation
-    cell = FdrCell(env, plan, uplink, downlink, gpus, [], [], [], 0.0, env.event())
-    down_radios = []
-    for ue, distance_m in enumerate(distances):
-        budget = link_budget(down_cfg.model_copy(update={"distance_m": distance_m}))
-        down_radios.append(Radio(f"edge->ue{ue}", budget))
-    recovery = _Recovery(cell, spec, replication, down_radios, spec.fdr.max_attempts)
-    level = plan.level
+    cell = FdrCell(env, plan, net.uplink, net.downlink, net.gpus, [], [], [], 0.0, env.event())
+    protocol = RecoveryProtocol(
+        env,
+        plan.recovery,
+        net.gpus,
+        net.downlink,
+        net.down_radios,
+        plan.stop_bytes,
+        stream(spec.seed, "rep", replication, "recovery"),
+    )
+    recovery = _ModelledRecovery(cell, protocol, spec.fdr.max_attempts)
     probability = plan.detection_probability
-    for ue, distance_m in enumerate(distances):
-        budget = link_budget(up_cfg.model_copy(update={"distance_m": distance_m}))
-        camera_rng = stream(spec.seed, "rep", replication, "ue", ue, "camera")
-        period_s = plan.check_period_s
-        phase_s = camera_rng.uniform(0.0, period_s) if spec.camera.random_phase else 0.0
+    period_s = plan.check_period_s
+    for ue in range(len(distances)):
+        streams = UEStreams.named(spec, replication, ue)
+        phase_s = camera_phase_s(spec, period_s, streams.camera)
         faults = []
         for f in fault_schedule(_arrival_spec(spec), ue, replication):
-            fault = Fault(ue, f.index, f.time_s, level)
+            fault = Fault(ue, f.index, f.time_s, plan.level)
             outcome = FaultOutcome(fault)
             recovery.track(outcome, fault)
             cell.outcomes.append(outcome)
             faults.append(fault)
-        pipeline = UEPipeline(
-            env,
+        camera = CameraTiming(
+            period_s,
+            spec.camera.first_capture_s + phase_s,
+            spec.camera.jitter_s,
+            spec.camera.trigger,
+        )
+        pipeline = net.pipeline(
             ue,
             list(plan.detection_steps),
-            link=uplink,
-            radio=ue_radio(up_cfg, budget, spec, ue, replication),
-            edge=gpus,
-            camera=CameraTiming(
-                period_s,
-                spec.camera.first_capture_s + phase_s,
-                spec.camera.jitter_s,
-                spec.camera.trigger,
-            ),
-            admission=Admission(sim.frame_policy, sim.queue_capacity, sim.max_in_flight),
-            faults=faults,
-            cost_rng=stream(spec.seed, "rep", replication, "ue", ue, "stage_costs"),
-            camera_rng=camera_rng,
-            ue_servers=spec.hardware.ue.servers,
-            record_frames=True,
+            camera,
+            streams,
+            faults,
             on_detect=recovery.on_detect,
             on_verdict=recovery.on_verdict,
             detection_probability=lambda _f, p=probability: p,
-            detection_rng=stream(spec.seed, "rep", replication, "ue", ue, "detection"),
         )
         cell.ues.append(pipeline)
     last_fault_s = max((o.root.time_s for o in cell.outcomes), default=0.0)
