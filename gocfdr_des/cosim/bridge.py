@@ -14,12 +14,16 @@ One episode couples a task's physics to an FDR framework's timing:
   uplink, edge GPU pool), so a slow framework sees the fault late;
 * at the verdict a **stop command** goes down the downlink; the robot keeps executing its
   current motion until it arrives, and then holds;
-* **recovery**: each planning round is charged the framework's edge inference time, the
-  planner (a :class:`~gocfdr_des.cosim.planners.recovery.RecoveryPlanner`) proposes from the physics
-  state at the end of the round, GoC motion-level proposals are verified in the digital
-  twin (rounds until one verifies); the command (the proposal's structured text) goes down
-  the downlink, and the recovery motion runs in physics: its duration is ``t_exe``. The
+* **recovery**: the protocol of :mod:`gocfdr_des.sim.recovery` (the FDR DES's too) with
+  the physics strategy of :mod:`gocfdr_des.cosim.physics_recovery`: each planning round is
+  charged the framework's edge inference time, the planner proposes from the physics state
+  at the end of the round, GoC motion-level proposals are verified in the digital twin
+  (rounds until one verifies); the command (the proposal's structured text) goes down the
+  downlink, and the recovery motion runs in physics: its duration is ``t_exe``. The
   nominal plan then resumes.
+
+The episode's configuration is one :class:`EpisodeConfig` per point, built from the
+validated scenario, and one :class:`EpisodeDraws` per replication.
 
 FDR time runs from the fault (the physics event) to the end of the recovery motion, in
 simulation time. A robot-human contact is recorded as a collision.
@@ -28,14 +32,13 @@ simulation time. A robot-human contact is recorded as a collision.
 from __future__ import annotations
 
 from collections.abc import Generator
+from dataclasses import dataclass
 from typing import Any
 
 import mujoco
 import numpy as np
 import simpy
 
-from gocfdr_des.channel.budget import link_budget
-from gocfdr_des.channel.shared_link import Radio
 from gocfdr_des.cosim.coupled_runner import CoupledRunner
 from gocfdr_des.cosim.detection import Detection, detect_motion_fault, detect_task_fault
 from gocfdr_des.cosim.faults import Fault as PhysicsFault
@@ -44,13 +47,8 @@ from gocfdr_des.cosim.media import EpisodeRecorder
 from gocfdr_des.cosim.physics.geometry import body_collision_geoms
 from gocfdr_des.cosim.physics.scenes import HUMAN_BODY, HUMAN_HAND_BODY
 from gocfdr_des.cosim.physics.world import TimestepContractError, World
-from gocfdr_des.cosim.planners.recovery import (
-    Proposal,
-    RecoveryContext,
-    SymbolicReplanner,
-    WaypointReplanner,
-    context_at_stop,
-)
+from gocfdr_des.cosim.physics_recovery import PhysicsRecovery
+from gocfdr_des.cosim.planners.recovery import Proposal, RecoveryContext
 from gocfdr_des.cosim.scene_graph import PerceptionNoise, SceneGraphBuilder
 from gocfdr_des.cosim.tasks import (
     PlanStep,
@@ -61,18 +59,68 @@ from gocfdr_des.cosim.tasks import (
 )
 from gocfdr_des.cosim.timeline import CosimResult, EpisodeTimeline
 from gocfdr_des.cosim.triplets import caption_of
-from gocfdr_des.cosim.twin import DigitalTwin
 from gocfdr_des.errors import ScenarioError
 from gocfdr_des.frameworks.plan import FrameworkPlan
 from gocfdr_des.frameworks.serving import CallCost
-from gocfdr_des.results.records import StageRecord
 from gocfdr_des.scenario.schema import ScenarioSpec
 from gocfdr_des.sim.frames import Fault
-from gocfdr_des.sim.gpu_pool import GpuPool
-from gocfdr_des.sim.recovery import send_stop, serve_request
-from gocfdr_des.sim.ue import Admission, CameraTiming, UEPipeline
-from gocfdr_des.sim.wiring import shared_link, ue_radio
-from gocfdr_des.vocabulary import CHECK_PRIORITY, FAULT_LEVEL, RECOVERY_PRIORITY
+from gocfdr_des.sim.recovery import Attempt, RecoveryProtocol, execution_record
+from gocfdr_des.sim.ue import CameraTiming
+from gocfdr_des.sim.wiring import UEStreams, camera_phase_s, wire_network
+from gocfdr_des.vocabulary import CHECK_PRIORITY, FAULT_LEVEL
+
+
+@dataclass(frozen=True)
+class EpisodeConfig:
+    """The settings of a point's episodes, built once from the validated scenario."""
+
+    network: ScenarioSpec  # the cell the framework runs on: channel, hardware, camera
+    task: str
+    control_period_s: float
+    horizon_s: float
+    max_step_s: float
+    max_attempts: int
+    edge_gpus: int
+    disturbance_mode: str
+    disturbance_dwell_s: float | None
+    perception_noise: PerceptionNoise | None
+    media_size: tuple[int, int, float]  # width, height (pixels), GIF frames per second
+    monitor_s: float = 4.0
+    max_wait_s: float = 15.0
+
+    @classmethod
+    def from_spec(cls, spec: ScenarioSpec) -> EpisodeConfig:
+        cosim, fdr = spec.cosim, spec.fdr
+        assert cosim is not None and fdr is not None  # the scenario's validation checked
+        noise = cosim.perception_noise
+        perception = None
+        if noise.false_positive or noise.false_negative:
+            perception = PerceptionNoise(noise.false_positive, noise.false_negative)
+        render = cosim.render
+        return cls(
+            network=spec,
+            task=fdr.task,
+            control_period_s=cosim.control_period_s,
+            horizon_s=cosim.horizon_s,
+            max_step_s=cosim.max_step_s,
+            max_attempts=fdr.max_attempts,
+            edge_gpus=fdr.serving.gpus,
+            disturbance_mode=cosim.disturbance_mode,
+            disturbance_dwell_s=cosim.disturbance_dwell_s,
+            perception_noise=perception,
+            media_size=(render.width, render.height, render.gif_fps),
+        )
+
+
+@dataclass(frozen=True)
+class EpisodeDraws:
+    """What replication ``r`` draws: initial state, fault, and the episode's streams."""
+
+    seed: int  # of the initial state
+    fault_kind: str | None
+    fault_time_s: float
+    rng: np.random.Generator  # camera phase, checks, costs, perception, recovery
+    fault_rng: np.random.Generator  # the fault's effects
 
 
 class CosimEpisode:
@@ -80,49 +128,40 @@ class CosimEpisode:
 
     def __init__(
         self,
-        spec: ScenarioSpec,
+        config: EpisodeConfig,
         plan: FrameworkPlan,
+        draws: EpisodeDraws,
         *,
-        task: str,
-        seed: int,
-        fault_kind: str | None,
-        fault_time_s: float,
-        rng: np.random.Generator,
-        fault_rng: np.random.Generator,
-        control_period_s: float = 0.01,
-        horizon_s: float = 180.0,
-        max_step_s: float = 30.0,
-        perception_noise: PerceptionNoise | None = None,
-        disturbance_dwell_s: float | None = 3.0,
-        record_media: tuple[int, int, float] | None = None,
-        monitor_s: float = 4.0,
-        disturbance_mode: str = "intercept",
+        record_media: bool = False,
     ):
-        self.spec = spec
+        self.config = config
         self.plan = plan
-        self.task = task
-        self.rng = rng
+        self.task = config.task
+        self.rng = draws.rng
         self.env = simpy.Environment()
         try:
-            self.world = World.from_scene(task_spec(task).scene, control_period_s)
+            self.world = World.from_scene(task_spec(self.task).scene, config.control_period_s)
         except TimestepContractError as error:
             raise ScenarioError(str(error), path="cosim.control_period") from error
-        randomise_initial_state(self.world, np.random.default_rng(seed))
-        self.max_step_s = max_step_s
-        self.max_wait_s = 15.0
-        self.monitor_s = monitor_s
-        self.horizon_s = horizon_s
-        self.runner = CoupledRunner(self, nominal_plan(self.world, task))
-        self.builder = SceneGraphBuilder(self.world, perception_noise, rng)
+        randomise_initial_state(self.world, np.random.default_rng(draws.seed))
+        self.max_step_s = config.max_step_s
+        self.max_wait_s = config.max_wait_s
+        self.monitor_s = config.monitor_s
+        self.horizon_s = config.horizon_s
+        self.runner = CoupledRunner(self, nominal_plan(self.world, self.task))
+        self.builder = SceneGraphBuilder(self.world, config.perception_noise, self.rng)
         layout = self.world.layout
         self.robot_captions = [caption_of(r, layout) for r in layout.robots]
+        fault_kind = draws.fault_kind
         self.timeline = EpisodeTimeline(fault_kind, FAULT_LEVEL.get(fault_kind or ""))
         self.physics_faults: list[PhysicsFault] = []
         if fault_kind is not None:
             options: dict[str, Any] = {}
             if fault_kind == "external_disturbance":
-                options = {"mode": disturbance_mode, "dwell_s": disturbance_dwell_s}
-            self.physics_faults.append(make_fault(fault_kind, fault_time_s, fault_rng, **options))
+                options = {"mode": config.disturbance_mode, "dwell_s": config.disturbance_dwell_s}
+            self.physics_faults.append(
+                make_fault(fault_kind, draws.fault_time_s, draws.fault_rng, **options)
+            )
         self.des_fault: Fault | None = None
         self.detection: Detection | None = None
         self.context: RecoveryContext | None = None
@@ -131,8 +170,8 @@ class CosimEpisode:
         self.false_alarms = 0
         self.constraint_calls = 0
         self.recorder: EpisodeRecorder | None = None
-        if record_media is not None:
-            width, height, fps = record_media
+        if record_media:
+            width, height, fps = config.media_size
             self.recorder = EpisodeRecorder(self.world, width, height, fps)
         self.done = self.env.event()
         self._human_geoms = set(
@@ -154,36 +193,28 @@ class CosimEpisode:
 
     # -- wiring --------------------------------------------------------------------------
     def _wire(self) -> None:
-        spec, env = self.spec, self.env
-        up_cfg = spec.channel.uplink
-        down_cfg = spec.channel.downlink or up_cfg
-        self.uplink = shared_link(env, up_cfg, spec, 0, "uplink")
-        self.downlink = shared_link(env, down_cfg, spec, 0, "downlink")
-        self.down_radio = Radio("edge->ue0", link_budget(down_cfg))
-        assert spec.fdr is not None
-        self.gpus = GpuPool(env, spec.fdr.serving.gpus)
-        sim = spec.simulation
-        period_s = self.plan.check_period_s
-        phase_s = float(self.rng.uniform(0.0, period_s)) if spec.camera.random_phase else 0.0
-        p = self.plan.detection_probability
-        self.pipeline = UEPipeline(
-            env,
+        spec, env, plan = self.config.network, self.env, self.plan
+        # one UE at its links' own distances; replication 0's channel streams
+        net = wire_network(env, spec, 0, [None], self.config.edge_gpus, downlink=True)
+        assert net.downlink is not None
+        self.uplink, self.downlink, self.gpus = net.uplink, net.downlink, net.gpus
+        self.recovery = PhysicsRecovery(self, self.rng)
+        self.protocol = RecoveryProtocol(
+            env, plan.recovery, net.gpus, net.downlink, net.down_radios, plan.stop_bytes, self.rng
+        )
+        period_s = plan.check_period_s
+        phase_s = camera_phase_s(spec, period_s, self.rng)
+        p = plan.detection_probability
+        self.pipeline = net.pipeline(
             0,
-            list(self.plan.detection_steps),
-            link=self.uplink,
-            radio=ue_radio(up_cfg, link_budget(up_cfg), spec, 0, 0),
-            edge=self.gpus,
-            camera=CameraTiming(period_s, phase_s, spec.camera.jitter_s, "periodic"),
-            admission=Admission(sim.frame_policy, sim.queue_capacity, sim.max_in_flight),
-            faults=[],
-            cost_rng=self.rng,
-            camera_rng=self.rng,
-            ue_servers=spec.hardware.ue.servers,
+            list(plan.detection_steps),
+            CameraTiming(period_s, phase_s, spec.camera.jitter_s, "periodic"),
+            UEStreams(cost=self.rng, camera=self.rng, detection=self.rng),
+            [],
             record_frames=False,
             on_detect=self._on_detect,
             on_verdict=self._on_verdict,
             detection_probability=lambda _f: p,
-            detection_rng=self.rng,
             observe=self._observe,
         )
 
@@ -286,8 +317,7 @@ class CosimEpisode:
         return [self.des_fault]
 
     def _max_attempts(self) -> int:
-        assert self.spec.fdr is not None
-        return self.spec.fdr.max_attempts
+        return self.config.max_attempts
 
     # -- DES side ------------------------------------------------------------------------------
     def _on_verdict(self, fault: Fault) -> None:
@@ -296,111 +326,19 @@ class CosimEpisode:
         self.env.process(self._stop())
 
     def _stop(self) -> Generator[simpy.Event, object, None]:
-        record = yield from send_stop(self.downlink, self.down_radio, self.plan.stop_bytes, 0)
+        record = yield from self.protocol.stop(0)
         self.runner.stop_requested = True
         if self.timeline.stop_arrival_s is None:
             self.timeline.stop_arrival_s = self.env.now
         self.timeline.stages.append(record)
 
     def _on_detect(self, fault: Fault) -> None:
-        self.env.process(self._recover())
-
-    def _call(self, cost: CallCost, stage: str) -> Generator[simpy.Event, object, None]:
-        request_s, start_s = yield from serve_request(
-            self.env, self.gpus, cost, self.rng, RECOVERY_PRIORITY
-        )
-        self.timeline.stages.append(
-            StageRecord(
-                -1, stage, "edge", cost.call.model, request_s, start_s, self.env.now, None, None, 0
-            )
-        )
-
-    def _context(self) -> RecoveryContext:
-        assert self.detection is not None
-        return context_at_stop(self.runner, self.task, self.detection)
-
-    def _recover(self) -> Generator[simpy.Event, object, None]:
-        env, recovery = self.env, self.plan.recovery
-        while not self.runner.stop_requested:  # plan on the stopped robot's state
-            yield env.timeout(self.world.control_period_s)
-        assert self.detection is not None
-        context = self._context()
-        planner = WaypointReplanner() if context.level == "motion" else SymbolicReplanner()
-        feedback: list[str] = []
-        proposal: Proposal | None = None
-        for cost in recovery.rounds:
-            self.timeline.rounds += 1
-            yield from self._call(cost, "inference")
-            proposal = planner.propose(self.world, context, feedback, self.rng)
-            self.timeline.proposals.append(proposal.output_text)
-            if not recovery.verify or not proposal.waypoints_m:
-                break
-            start_s = env.now
-            verdict = self._twin().verify(
-                context.robot, proposal.waypoints_m, self.runner.arms[context.robot].tcp_pos_m()
-            )
-            yield env.timeout(recovery.verification_s)
-            self.timeline.stages.append(
-                StageRecord(
-                    -1,
-                    "dt_verification",
-                    "edge",
-                    "digital_twin",
-                    start_s,
-                    start_s,
-                    env.now,
-                    None,
-                    verdict.feedback,
-                    0,
-                )
-            )
-            if verdict.ok:
-                break
-            feedback.append(verdict.feedback)
-        assert proposal is not None
-        if self.rng.random() >= self._attempt_success_probability():
-            # the model's plan is not usable (wrong object, malformed): nothing is executed;
-            # the fault stays visible and later checks detect it again
-            proposal = Proposal(
-                steps=(),
-                output_text=proposal.output_text,
-                resume_step=context.interrupted_step,
-                feasible=False,
-            )
-        self.context = context
-        size = len(proposal.output_text.encode("utf-8"))
-        record = yield from self.downlink.transfer(self.down_radio, size)
-        self.timeline.stages.append(
-            StageRecord(
-                -1,
-                "downlink",
-                "downlink",
-                "downlink",
-                record.request_s,
-                record.start_s,
-                record.end_s,
-                size,
-                "recovery_command",
-                0,
-            )
-        )
-        self.runner.recovery = proposal
-
-    def _twin(self) -> DigitalTwin:
-        """The twin: task-relevant geometry and the obstacles, as the edge points show them."""
-        return DigitalTwin.from_world(
-            self.world, relevant=self.world.layout.objects, obstacles=(HUMAN_BODY, HUMAN_HAND_BODY)
-        )
+        attempt = Attempt(ue=0, frame=-1, tally=self.timeline, records=self.timeline.stages)
+        self.env.process(self.protocol.recover(self.recovery, attempt))
 
     def path_clear(self) -> bool:
-        """GoC after a motion-level recovery: the twin verifies the way to the interrupted
-        goal (the human has left it)."""
-        context = self.context
-        if context is None or context.goal_m is None:
-            return True
-        arm = self.runner.arms[context.robot]
-        goal = np.asarray(context.goal_m, dtype=float)
-        return self._twin().verify(context.robot, (goal,), arm.tcp_pos_m()).ok
+        """GoC after a motion-level recovery: the way to the interrupted goal is clear."""
+        return self.recovery.path_clear()
 
     def waits_for_clear_path(self) -> bool:
         return (
@@ -410,30 +348,12 @@ class CosimEpisode:
             and self.context.level == "motion"
         )
 
-    def _attempt_success_probability(self) -> float:
-        """GoC: physics decides (1 unless set); baselines: the LLM's plan is usable with the
-        framework's attempt success probability."""
-        rec = self.plan.recovery
-        if self.plan.framework == "goc":
-            return rec.verified_success_probability
-        return rec.unverified_success_probability
-
     def on_recovery_done(self, proposal: Proposal) -> None:
         if proposal.steps or self.timeline.recovery_start_s is not None:
             self.timeline.recovery_end_s = self.world.time_s
+            start_s = self.timeline.recovery_start_s or 0.0
             self.timeline.stages.append(
-                StageRecord(
-                    -1,
-                    "execution",
-                    "robot",
-                    "robot",
-                    self.timeline.recovery_start_s or 0.0,
-                    self.timeline.recovery_start_s or 0.0,
-                    self.world.time_s,
-                    None,
-                    None,
-                    0,
-                )
+                execution_record(0, -1, "robot", start_s, self.world.time_s)
             )
         self.des_fault = None  # the attempt is over; if the fault persists, a new one opens
 

@@ -4,12 +4,13 @@ physics, a slow framework lets a collision happen that a fast one avoids."""
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 
-from gocfdr_des.cosim.bridge import CosimEpisode
+from gocfdr_des.cosim.bridge import CosimEpisode, EpisodeConfig
 from gocfdr_des.errors import ScenarioError
-from gocfdr_des.rng import stream
 from gocfdr_des.scenario import load_scenario
 from gocfdr_des.studies.cosim.point import _plan, episode_draws, run_episode_row
 
@@ -29,20 +30,9 @@ def _point(path, framework: str, task: str, *overrides: str):
 
 
 def _episode(spec, replication: int = 0) -> CosimEpisode:
-    seed, kind, at_s = episode_draws(spec, replication)
-    return CosimEpisode(
-        spec,
-        _plan(spec, kind),
-        task=spec.fdr.task,
-        seed=seed,
-        fault_kind=kind,
-        fault_time_s=at_s,
-        rng=stream(spec.seed, "rep", replication, "cosim", "episode"),
-        fault_rng=stream(spec.seed, "rep", replication, "cosim", "fault_effect"),
-        control_period_s=spec.cosim.control_period_s,
-        disturbance_dwell_s=spec.cosim.disturbance_dwell_s,
-        disturbance_mode=spec.cosim.disturbance_mode,
-    )
+    draws = episode_draws(spec, replication)
+    config = replace(EpisodeConfig.from_spec(spec), horizon_s=180.0, max_step_s=30.0)
+    return CosimEpisode(config, _plan(spec, draws.fault_kind), draws)
 
 
 @pytest.mark.slow

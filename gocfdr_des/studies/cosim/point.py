@@ -11,14 +11,19 @@ draws (camera phase, checks, costs, recovery proposals) come from ``.../episode`
 from __future__ import annotations
 
 import time
+from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import pandas as pd
 
 from gocfdr_des.rng import stream
 from gocfdr_des.scenario.schema import ScenarioSpec
+
+if TYPE_CHECKING:
+    from gocfdr_des.cosim.bridge import EpisodeConfig, EpisodeDraws
+    from gocfdr_des.frameworks.plan import FrameworkPlan
 
 
 @dataclass(frozen=True)
@@ -29,66 +34,56 @@ class CosimPayload:
     render: bool = False
 
 
-_PLANS: dict[tuple[int, str], Any] = {}
-
-
-def _plan(spec: ScenarioSpec, fault: str):
-    """The framework plan for one fault kind (built once per point and kind)."""
+def _plan(spec: ScenarioSpec, fault: str) -> FrameworkPlan:
+    """The framework plan of the point for one fault kind."""
     from gocfdr_des.frameworks.build import framework_plan
 
     assert spec.fdr is not None
-    key = (id(spec), fault)
-    if key not in _PLANS:
-        if len(_PLANS) > 32:
-            _PLANS.clear()
-        fdr = spec.fdr.model_copy(update={"fault": fault})
-        _PLANS[key] = (spec, framework_plan(spec.model_copy(update={"fdr": fdr})))
-    return _PLANS[key][1]
+    fdr = spec.fdr.model_copy(update={"fault": fault})
+    return framework_plan(spec.model_copy(update={"fdr": fdr}))
 
 
-def episode_draws(spec: ScenarioSpec, replication: int) -> tuple[int, str, float]:
-    """Initial-state seed, fault kind and fault time of replication ``replication``."""
+def episode_draws(spec: ScenarioSpec, replication: int) -> EpisodeDraws:
+    """Initial-state seed, fault kind, fault time and streams of replication ``replication``."""
+    from gocfdr_des.cosim.bridge import EpisodeDraws
+
     cosim = spec.cosim
     assert cosim is not None
     seed = int(stream(spec.seed, "rep", replication, "cosim", "initial_state").integers(2**31))
     draw = stream(spec.seed, "rep", replication, "cosim", "fault")
     kind = cosim.faults[int(draw.integers(len(cosim.faults)))]
     lo, hi = cosim.fault_window_s
-    return seed, kind, float(draw.uniform(lo, hi))
+    return EpisodeDraws(
+        seed=seed,
+        fault_kind=kind,
+        fault_time_s=float(draw.uniform(lo, hi)),
+        rng=stream(spec.seed, "rep", replication, "cosim", "episode"),
+        fault_rng=stream(spec.seed, "rep", replication, "cosim", "fault_effect"),
+    )
 
 
 def run_episode_row(
-    spec: ScenarioSpec, replication: int, base: dict[str, Any], media_dir: str | None = None
+    spec: ScenarioSpec,
+    replication: int,
+    base: dict[str, Any],
+    media_dir: str | None = None,
+    *,
+    config: EpisodeConfig | None = None,
+    plans: Mapping[str, FrameworkPlan] | None = None,
 ) -> tuple[dict[str, Any], list[dict]]:
-    from gocfdr_des.cosim.bridge import CosimEpisode
-    from gocfdr_des.cosim.scene_graph import PerceptionNoise
+    """One episode as its row and stage rows; ``config`` and the per-fault-kind ``plans``
+    are the point's (built here when not given)."""
+    from gocfdr_des.cosim.bridge import CosimEpisode, EpisodeConfig
 
-    cosim, fdr = spec.cosim, spec.fdr
-    assert cosim is not None and fdr is not None
-    seed, kind, fault_s = episode_draws(spec, replication)
-    noise = cosim.perception_noise
-    perception = None
-    if noise.false_positive or noise.false_negative:
-        perception = PerceptionNoise(noise.false_positive, noise.false_negative)
-    render = cosim.render
+    fdr = spec.fdr
+    assert spec.cosim is not None and fdr is not None
+    config = config or EpisodeConfig.from_spec(spec)
+    draws = episode_draws(spec, replication)
+    seed, kind, fault_s = draws.seed, draws.fault_kind, draws.fault_time_s
+    assert kind is not None
+    plan = plans[kind] if plans is not None else _plan(spec, kind)
     wall0 = time.perf_counter()
-    episode = CosimEpisode(
-        spec,
-        _plan(spec, kind),
-        task=fdr.task,
-        seed=seed,
-        fault_kind=kind,
-        fault_time_s=fault_s,
-        rng=stream(spec.seed, "rep", replication, "cosim", "episode"),
-        fault_rng=stream(spec.seed, "rep", replication, "cosim", "fault_effect"),
-        control_period_s=cosim.control_period_s,
-        horizon_s=cosim.horizon_s,
-        max_step_s=cosim.max_step_s,
-        perception_noise=perception,
-        disturbance_dwell_s=cosim.disturbance_dwell_s,
-        disturbance_mode=cosim.disturbance_mode,
-        record_media=(render.width, render.height, render.gif_fps) if media_dir else None,
-    )
+    episode = CosimEpisode(config, plan, draws, record_media=bool(media_dir))
     built_s = time.perf_counter() - wall0
     result = episode.run()
     wall_s = time.perf_counter() - wall0

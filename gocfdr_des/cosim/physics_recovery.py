@@ -1,0 +1,142 @@
+"""The co-simulation's recovery strategy: planners propose from physics, the twin verifies.
+
+It implements :class:`~gocfdr_des.sim.recovery.RecoveryStrategy` for one
+:class:`~gocfdr_des.cosim.bridge.CosimEpisode`: an attempt waits for the robot to stop, each
+round's proposal comes from the planner on the physics state at the end of the round, GoC
+motion-level proposals are verified in the digital twin (its feedback goes to the next
+round), the command is the proposal's structured text, and the recovery motion runs in
+physics (the episode's plan loop); a fault that persists re-opens at the next check.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Generator
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
+
+import numpy as np
+import simpy
+
+from gocfdr_des.cosim.physics.scenes import HUMAN_BODY, HUMAN_HAND_BODY
+from gocfdr_des.cosim.planners.recovery import (
+    Proposal,
+    RecoveryContext,
+    RecoveryPlanner,
+    SymbolicReplanner,
+    WaypointReplanner,
+    context_at_stop,
+)
+from gocfdr_des.cosim.twin import DigitalTwin
+from gocfdr_des.sim.recovery import Attempt, RecoveryProtocol, Verdict
+
+if TYPE_CHECKING:
+    from gocfdr_des.cosim.bridge import CosimEpisode
+
+
+@dataclass
+class _Planning:
+    """One open attempt: its context, planner, the twin's feedback, the latest proposal."""
+
+    context: RecoveryContext
+    planner: RecoveryPlanner
+    feedback: list[str] = field(default_factory=list)
+    proposal: Proposal | None = None
+
+
+class PhysicsRecovery:
+    """Recovery attempts of one co-simulated episode (one open at a time)."""
+
+    def __init__(self, episode: CosimEpisode, rng: np.random.Generator):
+        self.episode = episode
+        self.rng = rng  # the planner's and the attempt-success draws
+        self._open: _Planning | None = None
+
+    def twin(self) -> DigitalTwin:
+        """The twin: task-relevant geometry and the obstacles, as the edge points show them."""
+        world = self.episode.world
+        return DigitalTwin.from_world(
+            world, relevant=world.layout.objects, obstacles=(HUMAN_BODY, HUMAN_HAND_BODY)
+        )
+
+    def attempt_success_probability(self) -> float:
+        """GoC: physics decides (1 unless set); baselines: the LLM's plan is usable with the
+        framework's attempt success probability."""
+        plan = self.episode.plan
+        if plan.framework == "goc":
+            return plan.recovery.verified_success_probability
+        return plan.recovery.unverified_success_probability
+
+    def prepare(self, attempt: Attempt) -> Generator[simpy.Event, object, None]:
+        """Plan on the stopped robot's state."""
+        episode = self.episode
+        while not episode.runner.stop_requested:
+            yield episode.env.timeout(episode.world.control_period_s)
+        assert episode.detection is not None
+        context = context_at_stop(episode.runner, episode.config.task, episode.detection)
+        planner: RecoveryPlanner = (
+            WaypointReplanner() if context.level == "motion" else SymbolicReplanner()
+        )
+        self._open = _Planning(context, planner)
+
+    def propose(
+        self, protocol: RecoveryProtocol, attempt: Attempt
+    ) -> Generator[simpy.Event, object, bool]:
+        yield from ()
+        planning = self._open
+        assert planning is not None
+        episode = self.episode
+        proposal = planning.planner.propose(
+            episode.world, planning.context, planning.feedback, self.rng
+        )
+        planning.proposal = proposal
+        episode.timeline.proposals.append(proposal.output_text)
+        return bool(proposal.waypoints_m)
+
+    def verify(
+        self, attempt: Attempt, duration_s: float
+    ) -> Generator[simpy.Event, object, Verdict]:
+        """The twin checks the proposal on the state at the start of the verification."""
+        planning = self._open
+        assert planning is not None and planning.proposal is not None
+        robot = planning.context.robot
+        verdict = self.twin().verify(
+            robot, planning.proposal.waypoints_m, self.episode.runner.arms[robot].tcp_pos_m()
+        )
+        yield self.episode.env.timeout(duration_s)
+        if not verdict.ok:
+            planning.feedback.append(verdict.feedback)
+        return Verdict(bool(verdict.ok), verdict.feedback)
+
+    def command_bytes(self, attempt: Attempt) -> int:
+        planning = self._open
+        assert planning is not None and planning.proposal is not None
+        proposal = planning.proposal
+        if self.rng.random() >= self.attempt_success_probability():
+            # the model's plan is not usable (wrong object, malformed): nothing is executed;
+            # the fault stays visible and later checks detect it again
+            proposal = Proposal(
+                steps=(),
+                output_text=proposal.output_text,
+                resume_step=planning.context.interrupted_step,
+                feasible=False,
+            )
+            planning.proposal = proposal
+        self.episode.context = planning.context
+        return len(proposal.output_text.encode("utf-8"))
+
+    def execute(self, attempt: Attempt) -> Generator[simpy.Event, object, None]:
+        """The plan loop runs the recovery motion in physics (its record comes at its end)."""
+        yield from ()
+        planning, self._open = self._open, None
+        assert planning is not None
+        self.episode.runner.recovery = planning.proposal
+
+    def path_clear(self) -> bool:
+        """GoC after a motion-level recovery: the twin verifies the way to the interrupted
+        goal (the human has left it)."""
+        context = self.episode.context
+        if context is None or context.goal_m is None:
+            return True
+        arm = self.episode.runner.arms[context.robot]
+        goal = np.asarray(context.goal_m, dtype=float)
+        return self.twin().verify(context.robot, (goal,), arm.tcp_pos_m()).ok
