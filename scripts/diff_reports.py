@@ -6,12 +6,14 @@ its provenance fields (commit, times, executor, Python version); PNG and GIF fil
 compared by their pixels, so that a changed library version stamp is not a difference.
 Wall-clock measurements (``wall_s``, ``build_s``, real-time factors) are measurements of the
 machine, not results: their CSV columns, the ``RTF`` column of Markdown tables and the
-real-time-factor sentence of a report are masked before comparing.
+real-time-factor sentence of a report are masked before comparing, and so is the commit
+that a report names.
 """
 
 from __future__ import annotations
 
 import json
+import re
 import sys
 from pathlib import Path
 
@@ -55,6 +57,7 @@ def _csv_rows(path: Path) -> list[list[str]]:
 def _markdown_lines(path: Path) -> list[str]:
     out, rtf_column = [], None
     for line in path.read_text().splitlines():
+        line = re.sub(r"\(commit `[0-9a-f]+`\)", "(commit `...`)", line)  # provenance
         if line.startswith("Real-time factor"):
             continue
         if line.startswith("|"):
