@@ -220,16 +220,16 @@ class UEPipeline:
                     self.on_transfer(record.payload_bytes, record.end_s - record.request_s)
                 frame.steps.append(
                     StageRecord(
-                        frame.index,
-                        first.stage,
-                        "uplink",
-                        self.link.name,
-                        record.request_s,
-                        record.start_s,
-                        record.end_s,
-                        costed.payload_bytes,
-                        costed.representation,
-                        self.ue,
+                        frame=frame.index,
+                        stage=first.stage,
+                        location="uplink",
+                        resource=self.link.name,
+                        request_s=record.request_s,
+                        start_s=record.start_s,
+                        end_s=record.end_s,
+                        payload_bytes=costed.payload_bytes,
+                        representation=costed.representation,
+                        ue=self.ue,
                     )
                 )
                 continue
@@ -253,16 +253,16 @@ class UEPipeline:
                     yield env.timeout(self._cost_s(costed))
                     frame.steps.append(
                         StageRecord(
-                            frame.index,
-                            costed.step.stage,
-                            first.location,
-                            first.location,
-                            request_s,
-                            start_s,
-                            env.now,
-                            None,
-                            None,
-                            self.ue,
+                            frame=frame.index,
+                            stage=costed.step.stage,
+                            location=first.location,
+                            resource=first.location,
+                            request_s=request_s,
+                            start_s=start_s,
+                            end_s=env.now,
+                            payload_bytes=None,
+                            representation=None,
+                            ue=self.ue,
                         )
                     )
                     request_s = env.now
