@@ -59,7 +59,7 @@ def test_frames_sample_the_physics_of_their_capture_time_and_the_robot_moves_unt
     for replication in range(4):
         episode = _episode(spec, replication)
         lags: list[float] = []
-        observe = episode._observe
+        observe = episode.pipeline.observe  # what the camera asks the physics at a capture
 
         def spy(capture_s: float, observe=observe, episode=episode, lags=lags):
             lags.append(capture_s - episode.world.time_s)
