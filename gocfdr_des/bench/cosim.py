@@ -53,8 +53,9 @@ def cosim_benchmark(scenario: Path, seeds: int = 3) -> str:
             continue
         coupled, bare = [], []
         for replication in range(seeds):
-            row, _ = run_episode_row(point.spec, replication, {"point": point.index})
-            coupled.append(row["real_time_factor"])
+            timing: dict[str, float] = {}
+            row, _ = run_episode_row(point.spec, replication, {"point": point.index}, timing=timing)
+            coupled.append(timing["real_time_factor"])
             bare.append(_bare_physics_rtf(fdr.task, int(row["seed"])))
         lines.append(
             f"{fdr.task:20s} coupled GoC episode with faults: median "

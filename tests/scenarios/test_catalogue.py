@@ -12,8 +12,6 @@ from gocfdr_des import load_scenario, run
 
 from helpers import REPO, shipped_scenarios
 
-#: wall-clock measurements of the machine, not results
-WALL_CLOCK = ["wall_s", "build_s", "real_time_factor", "real_time_factor_median"]
 #: the per-replication table of each study kind (file, and how to read it)
 PER_REPLICATION = {
     "latency": "samples.parquet",
@@ -29,8 +27,7 @@ def _kind(scenario) -> str:
 
 
 def _read(path) -> pd.DataFrame:
-    table = pd.read_parquet(path) if path.suffix == ".parquet" else pd.read_csv(path)
-    return table.drop(columns=WALL_CLOCK, errors="ignore")
+    return pd.read_parquet(path) if path.suffix == ".parquet" else pd.read_csv(path)
 
 
 def _first_replications(table: pd.DataFrame, count: int) -> pd.DataFrame:

@@ -70,9 +70,12 @@ def run_episode_row(
     *,
     config: EpisodeConfig | None = None,
     plans: Mapping[str, FrameworkPlan] | None = None,
+    timing: dict[str, float] | None = None,
 ) -> tuple[dict[str, Any], list[dict]]:
     """One episode as its row and stage rows; ``config`` and the per-fault-kind ``plans``
-    are the point's (built here when not given)."""
+    are the point's (built here when not given). Wall-clock figures are measurements of the
+    machine, not results: they go into ``timing`` (``build_s``, ``wall_s``,
+    ``real_time_factor``) when one is given (the benchmarks), never into the row."""
     from gocfdr_des.cosim.bridge import CosimEpisode, EpisodeConfig
 
     fdr = spec.fdr
@@ -88,6 +91,12 @@ def run_episode_row(
     result = episode.run()
     wall_s = time.perf_counter() - wall0
     t = result.timeline
+    if timing is not None:
+        timing.update(
+            build_s=built_s,
+            wall_s=wall_s,
+            real_time_factor=result.sim_time_s / max(wall_s - built_s, 1e-9),
+        )
 
     def since_fault(value: float | None) -> float | None:
         return None if value is None or t.fault_s is None else value - t.fault_s
@@ -112,9 +121,6 @@ def run_episode_row(
         "attempts": t.attempts,
         "false_alarms": result.false_alarms,
         "sim_time_s": result.sim_time_s,
-        "wall_s": wall_s,
-        "build_s": built_s,
-        "real_time_factor": result.sim_time_s / max(wall_s - built_s, 1e-9),
         "frames_captured": result.frames_captured,
         "frames_processed": result.frames_processed,
         "proposal": t.proposals[-1] if t.proposals else "",

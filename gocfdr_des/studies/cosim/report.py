@@ -24,8 +24,8 @@ def _f(value: object, digits: int = 2) -> str:
 def summary_markdown(summary: pd.DataFrame) -> str:
     lines = [
         "| framework | task | level | success | 95 % CI | collisions | detected | "
-        "FDR (s) [95 % CI] | detection (s) | stop (s) | t_exe (s) | rounds | RTF |",
-        "|---|---|---|---|---|---|---|---|---|---|---|---|---|",
+        "FDR (s) [95 % CI] | detection (s) | stop (s) | t_exe (s) | rounds |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for _, r in summary.sort_values(["level", "task", "framework"]).iterrows():
         label = (
@@ -40,7 +40,7 @@ def summary_markdown(summary: pd.DataFrame) -> str:
             f"{r['success_high']:.0%}] | {int(r['collisions'])} | {int(r['detected'])} | "
             f"{_f(r.get('fdr_mean_s'))}{ci} | {_f(r.get('detection_mean_s'), 3)} | "
             f"{_f(r.get('stop_mean_s'), 3)} | {_f(r.get('execution_mean_s'))} | "
-            f"{_f(r.get('rounds_mean'))} | {_f(r.get('real_time_factor_median'), 1)} |"
+            f"{_f(r.get('rounds_mean'))} |"
         )
     return "\n".join(lines) + "\n"
 
@@ -86,18 +86,6 @@ def figure(summary: pd.DataFrame, path: Path, title: str) -> None:
     fig.tight_layout()
     fig.savefig(path)
     plt.close(fig)
-
-
-def _rendered(episodes: pd.DataFrame, media: list[Path]) -> pd.Series:
-    """Which episodes rendered images (their wall time includes the rendering)."""
-    if "rendered" in episodes.columns:
-        return episodes["rendered"].astype(bool)
-    gifs = [p.name for p in media if p.suffix == ".gif"]
-    flags = [
-        r["replication"] == 0 and any(g.startswith(f"{r['framework']}_{r['task']}_") for g in gifs)
-        for _, r in episodes.iterrows()
-    ]
-    return pd.Series(flags, index=episodes.index)
 
 
 def write_cosim_reports(out_dir: str | Path) -> Path:
@@ -159,12 +147,9 @@ def write_cosim_reports(out_dir: str | Path) -> Path:
                 else f"- animation: [{path.name}]({rel})"
             )
         sections.append("")
-    rendered = _rendered(episodes, media)
-    rtf = episodes.loc[~rendered, "real_time_factor"]
     sections.append(
-        f"Real-time factor (simulated s per wall s, model build excluded): "
-        f"median {rtf.median():.1f}x, min {rtf.min():.1f}x over the {len(rtf)} episodes "
-        "that were not rendered (all workers busy).\n"
+        "Wall-clock figures (the real-time factor of the co-simulation) are measurements of "
+        "the machine, not results: `gocfdr bench` prints them (reports/BENCHMARKS.md).\n"
     )
     runs.write_text(files.REPORT_MD, "\n".join(sections))
     return runs.path(files.REPORT_MD)

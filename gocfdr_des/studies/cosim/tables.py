@@ -4,7 +4,6 @@ from __future__ import annotations
 
 from typing import Any
 
-import numpy as np
 import pandas as pd
 
 from gocfdr_des.results.statistics import mean_ci, wilson_interval
@@ -45,7 +44,6 @@ def cosim_summary(episodes: pd.DataFrame, confidence: float) -> pd.DataFrame:
                 )
         row["rounds_mean"] = float(group["rounds"].mean())
         row["attempts_mean"] = float(group["attempts"].mean())
-        row["real_time_factor_median"] = float(np.median(group["real_time_factor"]))
         row["sim_time_mean_s"] = float(group["sim_time_s"].mean())
         rows.append(row)
     return pd.DataFrame(rows)
