@@ -9,7 +9,7 @@
   </default>
   <worldbody>
     <site name="mount_arm" pos="0 -0.36 0.75" euler="0 0 0"/>
-    <!-- Workpieces: 5 cm cubes, 0.1 kg, nominal positions (jittered per seed by tasks.py). -->
+    <!-- Workpieces: 5 cm cubes, 0.1 kg, nominal positions (jittered per seed by cosim/task/initial_state.py). -->
     <body name="red_workpiece" pos="-0.16 0.0 0.775">
       <freejoint/>
       <geom class="object" type="box" size="0.025 0.025 0.025" mass="0.1" rgba="0.85 0.12 0.1 1"/>
