@@ -62,6 +62,7 @@ from gocfdr_des.cosim.triplets import caption_of
 from gocfdr_des.errors import ScenarioError
 from gocfdr_des.frameworks.plan import FrameworkPlan
 from gocfdr_des.frameworks.serving import CallCost
+from gocfdr_des.rng import stream
 from gocfdr_des.scenario.schema import ScenarioSpec
 from gocfdr_des.sim.frames import Fault
 from gocfdr_des.sim.recovery import Attempt, RecoveryProtocol, execution_record
@@ -119,8 +120,37 @@ class EpisodeDraws:
     seed: int  # of the initial state
     fault_kind: str | None
     fault_time_s: float
-    rng: np.random.Generator  # camera phase, checks, costs, perception, recovery
-    fault_rng: np.random.Generator  # the fault's effects
+    streams: EpisodeStreams
+
+
+@dataclass(frozen=True)
+class EpisodeStreams:
+    """The episode's named streams ``rep r / cosim / <name>``, one per kind of draw."""
+
+    camera: np.random.Generator  # phase and jitter
+    stage_costs: np.random.Generator  # the checks' stage times
+    detection: np.random.Generator  # a check flags a fault it shows
+    perception: np.random.Generator  # the scene graph's perception noise
+    recovery_costs: np.random.Generator  # the recovery rounds' inference times
+    planner: np.random.Generator  # the recovery planner's proposals
+    attempt: np.random.Generator  # whether an attempt's plan is usable
+    fault_effect: np.random.Generator  # the fault's effects
+
+    @classmethod
+    def named(cls, seed: int, replication: int) -> EpisodeStreams:
+        def named(name: str) -> np.random.Generator:
+            return stream(seed, "rep", replication, "cosim", name)
+
+        return cls(
+            camera=named("camera"),
+            stage_costs=named("stage_costs"),
+            detection=named("detection"),
+            perception=named("perception"),
+            recovery_costs=named("recovery_costs"),
+            planner=named("planner"),
+            attempt=named("attempt"),
+            fault_effect=named("fault_effect"),
+        )
 
 
 class CosimEpisode:
@@ -137,7 +167,7 @@ class CosimEpisode:
         self.config = config
         self.plan = plan
         self.task = config.task
-        self.rng = draws.rng
+        self.streams = draws.streams
         self.env = simpy.Environment()
         try:
             self.world = World.from_scene(task_spec(self.task).scene, config.control_period_s)
@@ -149,7 +179,9 @@ class CosimEpisode:
         self.monitor_s = config.monitor_s
         self.horizon_s = config.horizon_s
         self.runner = CoupledRunner(self, nominal_plan(self.world, self.task))
-        self.builder = SceneGraphBuilder(self.world, config.perception_noise, self.rng)
+        self.builder = SceneGraphBuilder(
+            self.world, config.perception_noise, self.streams.perception
+        )
         layout = self.world.layout
         self.robot_captions = [caption_of(r, layout) for r in layout.robots]
         fault_kind = draws.fault_kind
@@ -160,7 +192,7 @@ class CosimEpisode:
             if fault_kind == "external_disturbance":
                 options = {"mode": config.disturbance_mode, "dwell_s": config.disturbance_dwell_s}
             self.physics_faults.append(
-                make_fault(fault_kind, draws.fault_time_s, draws.fault_rng, **options)
+                make_fault(fault_kind, draws.fault_time_s, self.streams.fault_effect, **options)
             )
         self.des_fault: Fault | None = None
         self.detection: Detection | None = None
@@ -198,18 +230,25 @@ class CosimEpisode:
         net = wire_network(env, spec, 0, [None], self.config.edge_gpus, downlink=True)
         assert net.downlink is not None
         self.uplink, self.downlink, self.gpus = net.uplink, net.downlink, net.gpus
-        self.recovery = PhysicsRecovery(self, self.rng)
+        streams = self.streams
+        self.recovery = PhysicsRecovery(self, streams.planner, streams.attempt)
         self.protocol = RecoveryProtocol(
-            env, plan.recovery, net.gpus, net.downlink, net.down_radios, plan.stop_bytes, self.rng
+            env,
+            plan.recovery,
+            net.gpus,
+            net.downlink,
+            net.down_radios,
+            plan.stop_bytes,
+            streams.recovery_costs,
         )
         period_s = plan.check_period_s
-        phase_s = camera_phase_s(spec, period_s, self.rng)
+        phase_s = camera_phase_s(spec, period_s, streams.camera)
         p = plan.detection_probability
         self.pipeline = net.pipeline(
             0,
             list(plan.detection_steps),
             CameraTiming(period_s, phase_s, spec.camera.jitter_s, "periodic"),
-            UEStreams(cost=self.rng, camera=self.rng, detection=self.rng),
+            UEStreams(streams.stage_costs, streams.camera, streams.detection),
             [],
             record_frames=False,
             on_detect=self._on_detect,

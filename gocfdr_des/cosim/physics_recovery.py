@@ -46,9 +46,15 @@ class _Planning:
 class PhysicsRecovery:
     """Recovery attempts of one co-simulated episode (one open at a time)."""
 
-    def __init__(self, episode: CosimEpisode, rng: np.random.Generator):
+    def __init__(
+        self,
+        episode: CosimEpisode,
+        planner_rng: np.random.Generator,
+        attempt_rng: np.random.Generator,
+    ):
         self.episode = episode
-        self.rng = rng  # the planner's and the attempt-success draws
+        self.planner_rng = planner_rng  # the planner's proposals
+        self.attempt_rng = attempt_rng  # whether an attempt's plan is usable
         self._open: _Planning | None = None
 
     def twin(self) -> DigitalTwin:
@@ -86,7 +92,7 @@ class PhysicsRecovery:
         assert planning is not None
         episode = self.episode
         proposal = planning.planner.propose(
-            episode.world, planning.context, planning.feedback, self.rng
+            episode.world, planning.context, planning.feedback, self.planner_rng
         )
         planning.proposal = proposal
         episode.timeline.proposals.append(proposal.output_text)
@@ -111,7 +117,7 @@ class PhysicsRecovery:
         planning = self._open
         assert planning is not None and planning.proposal is not None
         proposal = planning.proposal
-        if self.rng.random() >= self.attempt_success_probability():
+        if self.attempt_rng.random() >= self.attempt_success_probability():
             # the model's plan is not usable (wrong object, malformed): nothing is executed;
             # the fault stays visible and later checks detect it again
             proposal = Proposal(

@@ -44,8 +44,10 @@ def _plan(spec: ScenarioSpec, fault: str) -> FrameworkPlan:
 
 
 def episode_draws(spec: ScenarioSpec, replication: int) -> EpisodeDraws:
-    """Initial-state seed, fault kind, fault time and streams of replication ``replication``."""
-    from gocfdr_des.cosim.bridge import EpisodeDraws
+    """Initial-state seed, fault kind, fault time and streams of replication ``replication``
+    (each kind of the episode's draws from its own ``rep r / cosim / <name>`` stream, see
+    :class:`~gocfdr_des.cosim.bridge.EpisodeStreams`)."""
+    from gocfdr_des.cosim.bridge import EpisodeDraws, EpisodeStreams
 
     cosim = spec.cosim
     assert cosim is not None
@@ -57,8 +59,7 @@ def episode_draws(spec: ScenarioSpec, replication: int) -> EpisodeDraws:
         seed=seed,
         fault_kind=kind,
         fault_time_s=float(draw.uniform(lo, hi)),
-        rng=stream(spec.seed, "rep", replication, "cosim", "episode"),
-        fault_rng=stream(spec.seed, "rep", replication, "cosim", "fault_effect"),
+        streams=EpisodeStreams.named(spec.seed, replication),
     )
 
 
