@@ -64,3 +64,32 @@ def cosim_benchmark(scenario: Path, seeds: int = 3) -> str:
             f"ratio {statistics.median(coupled) / statistics.median(bare):.2f} (target >= 20x)"
         )
     return "\n".join(lines)
+
+
+def twin_benchmark(repeats: int = 50) -> str:
+    """The digital twin's reconstruction and one path verification, per call (the paper
+    calls both negligible: under 2 ms)."""
+    import mujoco
+    import numpy as np
+
+    from gocfdr_des.cosim.task.initial_state import make_world
+    from gocfdr_des.cosim.twin import DEFAULT_OBSTACLES, DigitalTwin, relevant_bodies
+
+    world = make_world("workpiece_sorting", 0)
+    body, _ = world.human_pose_m()
+    world.set_human_pose(body, np.array([0.0, 0.1, 1.0]))
+    mujoco.mj_forward(world.model, world.data)
+    start = time.perf_counter()
+    for _ in range(repeats):
+        twin = DigitalTwin.from_world(world, relevant_bodies(world), DEFAULT_OBSTACLES)
+    build_s = (time.perf_counter() - start) / repeats
+    path = [np.array([-0.25, 0.0, 1.2]), np.array([0.25, 0.1, 1.2]), np.array([0.25, 0.1, 0.9])]
+    start = time.perf_counter()
+    for _ in range(4 * repeats):
+        twin.verify("arm", path, np.array([-0.25, 0.1, 1.0]))
+    verify_s = (time.perf_counter() - start) / (4 * repeats)
+    return (
+        f"benchmark: digital twin (workpiece_sorting, human hand in the path)\n"
+        f"build {build_s * 1e3:.3f} ms, verify a 3-waypoint path {verify_s * 1e3:.3f} ms "
+        f"(target < 2 ms each: {'met' if max(build_s, verify_s) < 2e-3 else 'missed'})"
+    )

@@ -22,6 +22,7 @@ def run_all_benchmarks(simulated_s: float, repeats: int, large: bool) -> str:
         ),
     ]
     parts.append(cosim.cosim_benchmark(shipped_scenario("paper/cosim_task_level.yaml")))
+    parts.append(cosim.twin_benchmark())
     if large:
         parts.append(cell.large_sweep_benchmark(shipped_scenario("bench/fading_100x1000.yaml")))
     return "\n\n".join(parts)

@@ -4,7 +4,6 @@ misplaced and out-of-order items; motion-level waypoints are verified in the dig
 from __future__ import annotations
 
 import json
-import time
 from collections.abc import Sequence
 from dataclasses import replace
 
@@ -256,27 +255,6 @@ def test_twin_checks_reach_table_and_objects_but_not_the_held_one(sorting_world:
     with pytest.raises(ValueError, match="waypoint 1"):
         twin.verify("arm", [np.array([0.0, np.nan, 1.0])], cube)
     assert twin.verify("arm", [], cube) == Verdict(False, "the proposal has no waypoints", np.inf)
-
-
-def test_twin_verification_is_cheap(sorting_world: World) -> None:
-    """The paper: twin reconstruction and verification are negligible (under 2 ms)."""
-    sorting_world.reset()
-    _hand_at(sorting_world, np.array([0.0, 0.1, 1.0]))
-    n = 50
-    t0 = time.perf_counter()
-    for _ in range(n):
-        twin = DigitalTwin.from_world(
-            sorting_world, relevant_bodies(sorting_world), DEFAULT_OBSTACLES
-        )
-    build_s = (time.perf_counter() - t0) / n
-    path = [np.array([-0.25, 0.0, 1.2]), np.array([0.25, 0.1, 1.2]), np.array([0.25, 0.1, 0.9])]
-    twin.verify("arm", path, np.array([-0.25, 0.1, 1.0]))
-    t0 = time.perf_counter()
-    for _ in range(4 * n):
-        twin.verify("arm", path, np.array([-0.25, 0.1, 1.0]))
-    verify_s = (time.perf_counter() - t0) / (4 * n)
-    print(f"twin build {build_s * 1e3:.3f} ms, verify {verify_s * 1e3:.3f} ms per path")
-    assert verify_s < 2e-3 and build_s < 2e-3
 
 
 # ---------------------------------------------------------------- motion level

@@ -4,8 +4,10 @@ stages of every run).
 
 Random streams per replication ``r`` (shared by every framework and point, so frameworks
 meet the same initial states, fault kinds, fault times and fault effects):
-``rep r / cosim / initial_state``, ``.../fault``, ``.../fault_effect``; the episode's own
-draws (camera phase, checks, costs, recovery proposals) come from ``.../episode``.
+``rep r / cosim / initial_state``, ``.../fault``, ``.../fault_effect``; every other kind of
+the episode's draws has its own stream too (``.../camera``, ``.../stage_costs``,
+``.../detection``, ``.../perception``, ``.../recovery_costs``, ``.../planner``,
+``.../attempt``: :class:`~gocfdr_des.cosim.bridge.EpisodeStreams`), like the DES.
 """
 
 from __future__ import annotations
@@ -167,6 +169,10 @@ def run_episode_row(
 
 
 def simulate_cosim_point(payload: CosimPayload) -> pd.DataFrame:
+    """All episodes of one point; its episode settings and per-fault-kind plans are built
+    once, from the validated scenario."""
+    from gocfdr_des.cosim.bridge import EpisodeConfig
+
     spec = payload.spec
     fdr = spec.fdr
     assert fdr is not None and spec.cosim is not None
@@ -177,10 +183,12 @@ def simulate_cosim_point(payload: CosimPayload) -> pd.DataFrame:
         "level": spec.cosim.level,
         "variant": fdr.variant,
     }
+    config = EpisodeConfig.from_spec(spec)
+    plans = {kind: framework_plan_for(spec, kind) for kind in spec.cosim.faults}
     rows: list[dict[str, Any]] = []
     for replication in range(spec.replications.count):
         media = payload.media_dir if payload.render and replication == 0 else None
-        row, stages = run_episode_row(spec, replication, base, media)
+        row, stages = run_episode_row(spec, replication, base, media, config=config, plans=plans)
         rows.append(row)
         rows.extend(stages)
     return pd.DataFrame(rows)
