@@ -1,6 +1,7 @@
-"""Wheel builds also ship the project's ``scenarios/`` inside the package, so that
-``gocfdr bench`` finds its workloads from an installed wheel (editable installs read the
-checkout's folder directly)."""
+"""Wheel builds also ship the project's ``scenarios/`` and ``models/`` inside the package
+(``gocfdr_des/shipped_scenarios``, ``gocfdr_des/shipped_models``), so that ``gocfdr bench``
+and the co-simulation find their workloads and scenes from an installed wheel (editable
+installs read the checkout's folders directly)."""
 
 import shutil
 from pathlib import Path
@@ -14,10 +15,12 @@ class BuildPyWithScenarios(build_py):
         super().run()
         if getattr(self, "editable_mode", False):
             return
-        source = Path(__file__).parent / "scenarios"
-        target = Path(self.build_lib) / "gocfdr_des" / "shipped_scenarios"
-        if source.is_dir():
-            shutil.copytree(source, target, dirs_exist_ok=True)
+        root = Path(__file__).parent
+        for folder in ("scenarios", "models"):
+            source = root / folder
+            if source.is_dir():
+                target = Path(self.build_lib) / "gocfdr_des" / f"shipped_{folder}"
+                shutil.copytree(source, target, dirs_exist_ok=True)
 
 
 setup(cmdclass={"build_py": BuildPyWithScenarios})

@@ -57,7 +57,12 @@ HUMAN_HAND_BODY = "human_hand"
 GRIPPER_PREFIX = "gripper/"
 MOUNT_PREFIX = "mount_"
 
-_MODELS_DIR = Path(__file__).resolve().parents[3] / "models" / "cosim"
+_PACKAGE_DIR = Path(__file__).resolve().parents[2]
+#: the checkout's models/cosim/, or the copy a wheel build ships in the package (setup.py)
+_MODELS_DIRS = (
+    _PACKAGE_DIR.parent / "models" / "cosim",
+    _PACKAGE_DIR / "shipped_models" / "cosim",
+)
 _MODELS_ENV = "GOCFDR_COSIM_MODELS"
 _GRASP_WELD_SOLREF = (0.01, 1.0)
 
@@ -80,8 +85,11 @@ class SceneLayout:
 
 
 def models_dir() -> Path:
-    """Directory of the task MJCF files (``$GOCFDR_COSIM_MODELS`` overrides the default)."""
-    return Path(os.environ.get(_MODELS_ENV, _MODELS_DIR))
+    """Directory of the task MJCF files: ``$GOCFDR_COSIM_MODELS``, else the checkout's
+    ``models/cosim/``, else the copy inside an installed wheel."""
+    if os.environ.get(_MODELS_ENV):
+        return Path(os.environ[_MODELS_ENV])
+    return next((d for d in _MODELS_DIRS if d.is_dir()), _MODELS_DIRS[0])
 
 
 def scene_path(name: str) -> Path:
