@@ -46,7 +46,11 @@ class TransferRecord:
 
 @dataclass
 class Radio:
-    """One transmitter on the link: its budget, shadowing draw and fading gains."""
+    """One transmitter on the link: its budget, shadowing and fading gains.
+
+    ``shadowing_db`` is the shadowing's gain on the received power (and SNR) in dB: the
+    negated log-normal draw that adds to the path loss (:func:`gocfdr_des.sim.wiring.ue_radio`).
+    """
 
     name: str
     budget: LinkBudget

@@ -146,7 +146,11 @@ class CameraConfig(StrictModel):
         False, description="draw each UE's first capture uniformly in one frame period"
     )
     jitter_s: DurationS = Field(
-        0.0, alias="jitter", ge=0, description="std of a capture's delay after its tick"
+        0.0,
+        alias="jitter",
+        ge=0,
+        description="scale sigma of a capture's half-normal delay |N(0, sigma)| after its tick "
+        "(its RMS; a capture is never early, and delays do not accumulate)",
     )
     trigger: Literal["periodic", "fault"] = Field(
         "periodic",

@@ -1,6 +1,7 @@
 """One UE's detection pipeline as SimPy processes: camera, frame admission, steps.
 
-The camera captures periodically (tick ``k / fps`` plus phase and jitter) or, with
+The camera captures periodically (tick ``k / fps`` plus phase, delayed by a fresh
+half-normal ``|N(0, jitter)|``, so never early) or, with
 ``trigger: fault``, once at each fault. Admission keeps at most ``max_in_flight`` frames in
 the pipeline; the frame policy handles further captures (``skip`` drops them, ``latest``
 keeps only the newest waiting capture, ``queue`` holds up to ``queue_capacity`` FIFO).

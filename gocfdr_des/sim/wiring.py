@@ -60,7 +60,10 @@ def shared_link(
 
 def ue_radio(link: LinkConfig, budget: LinkBudget, spec: ScenarioSpec, ue: int, rep: int) -> Radio:
     """UE ``ue``'s transmitter in replication ``rep``: its shadowing draw and block-fading
-    gains from its own named streams."""
+    gains from its own named streams (``rep r / ue u / shadowing | uplink_fading``).
+
+    The shadowing draw ``X ~ N(0, sigma_SF)`` dB (TR 38.901 Table 7.4.1-1) adds to the path
+    loss, so it lowers the SNR by ``X`` dB: the radio's ``shadowing_db`` is ``-X``."""
     shadow_db = 0.0
     if link.shadowing:
         sigma = shadow_fading_sigma_db(link.path_loss)
