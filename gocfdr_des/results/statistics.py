@@ -12,8 +12,11 @@ Quantile (``quantile_ci``): the distribution-free order-statistic interval
 *Order Statistics*, 3rd ed., 2003, Sec. 7.1; Hahn & Meeker, *Statistical Intervals*, 1991,
 Sec. 5.2). The ranks are equal-tailed: ``l`` is the largest rank with
 ``P(B < l) <= alpha/2`` and ``u`` the smallest with ``P(B >= u) <= alpha/2``
-(``alpha = 1 - c``), so the coverage ``P(l <= B < u)`` is at least ``c``. The point estimate
-is ``numpy.quantile(values, q)`` (linear interpolation).
+(``alpha = 1 - c``), so the coverage ``P(l <= B < u)`` is at least ``c``. A tail equal to
+``alpha/2`` is admitted; since the binomial CDF is computed in floating point, a tail within
+a relative ``1e-10`` of ``alpha/2`` counts as equal (an exact tie such as
+``P(B = 0) = (3/4)^4`` would otherwise round either way). The point estimate is
+``numpy.quantile(values, q)`` (linear interpolation).
 
 Proportion (``wilson_interval``): the Wilson (1927) score interval, with
 ``z = Phi^{-1}((1+c)/2)`` and ``p = k/n``::
@@ -141,9 +144,14 @@ def mean_ci(values: ArrayLike, confidence: float = 0.95) -> MeanCI:
     return MeanCI(n=n, mean=mean, std=std, half_width=half, low=mean - half, high=mean + half)
 
 
+_TIE_REL = 1e-10
+"""Relative tolerance within which a binomial tail counts as equal to ``alpha/2``."""
+
+
 def _order_statistic_ranks(n: int, q: float, confidence: float) -> tuple[int | None, int | None]:
     """1-based ranks ``(l, u)`` of the equal-tailed interval; ``None`` where none exists."""
-    tail = 0.5 * (1.0 - confidence)
+    # a tail within rounding of alpha/2 counts as equal to it (module docstring)
+    tail = 0.5 * (1.0 - confidence) * (1.0 + _TIE_REL)
     ranks = np.arange(1, n + 1)
     below = stats.binom.cdf(ranks - 1, n, q)  # P(B < r) = P(B <= r - 1)
     at_or_above = stats.binom.sf(ranks - 1, n, q)  # P(B >= r)

@@ -7,6 +7,7 @@ from that rule, never from the simulator's own output.
 from __future__ import annotations
 
 import math
+from fractions import Fraction
 
 import numpy as np
 import pytest
@@ -17,6 +18,7 @@ from gocfdr_des.channel.bandwidth_profile import BandwidthProfile
 from gocfdr_des.channel.shared_link import Radio, SharedLink
 from gocfdr_des.compute.cards import hardware_card, local_model_card
 from gocfdr_des.compute.inference import Efficiency, InferenceCostModel
+from gocfdr_des.results.statistics import quantile_ci
 from gocfdr_des.rng import stream
 from gocfdr_des.scenario import load_scenario
 from gocfdr_des.sim.gpu_pool import GpuPool
@@ -159,3 +161,40 @@ def test_radio_shadowing_db_is_a_gain_on_the_snr() -> None:
     budget = LinkBudget(3.5e9, 50.0, 24.0)
     plain, raised = Radio("a", budget), Radio("b", budget, shadowing_db=10 * math.log10(2))
     assert raised.snr_1hz_linear == pytest.approx(2 * plain.snr_1hz_linear, rel=1e-12)
+
+
+# -- order-statistic quantile interval (results/statistics.py) ------------------------------
+def _exact_ranks(n: int, q: Fraction, tail: Fraction) -> tuple[int | None, int | None]:
+    """The documented ranks in exact arithmetic: ``l`` the largest with ``P(B < l) <=
+    tail``, ``u`` the smallest with ``P(B >= u) <= tail``, ``B ~ Binomial(n, q)``."""
+    pmf = [math.comb(n, j) * q**j * (1 - q) ** (n - j) for j in range(n + 1)]
+    lows = [r for r in range(1, n + 1) if sum(pmf[:r]) <= tail]
+    highs = [r for r in range(1, n + 1) if sum(pmf[r:]) <= tail]
+    return (lows[-1] if lows else None), (highs[0] if highs else None)
+
+
+@pytest.mark.parametrize(
+    ("n", "q", "tail"),
+    [
+        (3, Fraction(1, 2), Fraction(1, 8)),  # P(B < 1) = P(B >= 3) = 1/8 exactly
+        (4, Fraction(1, 2), Fraction(1, 16)),
+        (6, Fraction(1, 2), Fraction(7, 64)),  # P(B <= 1) = 7/64
+        (4, Fraction(1, 4), Fraction(81, 256)),  # P(B = 0) = (3/4)^4: scipy rounds it up
+        (10, Fraction(1, 4), Fraction(3, 4) ** 10),
+    ],
+)
+def test_quantile_ranks_include_a_binomial_tail_that_lands_exactly_on_alpha_over_2(
+    n: int, q: Fraction, tail: Fraction
+) -> None:
+    """Distribution-free quantile interval ``[x_(l), x_(u)]`` (David & Nagaraja, *Order
+    Statistics*, 2003, Sec. 7.1; Hahn & Meeker, 1991, Sec. 5.2) with the documented
+    equal-tailed ranks ``P(B < l) <= alpha/2`` and ``P(B >= u) <= alpha/2``: a tail equal
+    to ``alpha/2`` is admitted (coverage ``P(l <= B < u) >= c`` still holds, with
+    equality), also when the floating-point CDF rounds a hair above ``alpha/2``."""
+    confidence = float(1 - 2 * tail)
+    assert Fraction(0.5 * (1.0 - confidence)) == tail  # the tie is exact in floating point
+    low, high = _exact_ranks(n, q, tail)
+    assert low is not None and high is not None
+    values = np.arange(1.0, n + 1.0)  # x_(r) = r
+    ci = quantile_ci(values, float(q), confidence)
+    assert (ci.low, ci.high) == (float(low), float(high))
