@@ -12,13 +12,15 @@ from fractions import Fraction
 import numpy as np
 import pytest
 import simpy
+from scipy import stats
 
 from gocfdr_des.channel import LinkBudget, shadow_fading_sigma_db
 from gocfdr_des.channel.bandwidth_profile import BandwidthProfile
+from gocfdr_des.channel.budget import link_budget
 from gocfdr_des.channel.shared_link import Radio, SharedLink
 from gocfdr_des.compute.cards import hardware_card, local_model_card
 from gocfdr_des.compute.inference import Efficiency, InferenceCostModel
-from gocfdr_des.results.statistics import quantile_ci
+from gocfdr_des.results.statistics import quantile_ci, wilson_interval
 from gocfdr_des.rng import stream
 from gocfdr_des.scenario import load_scenario
 from gocfdr_des.sim.gpu_pool import GpuPool
@@ -198,3 +200,36 @@ def test_quantile_ranks_include_a_binomial_tail_that_lands_exactly_on_alpha_over
     values = np.arange(1.0, n + 1.0)  # x_(r) = r
     ci = quantile_ci(values, float(q), confidence)
     assert (ci.low, ci.high) == (float(low), float(high))
+
+
+@pytest.mark.parametrize("trials", [1, 3, 10, 40, 113])
+def test_wilson_interval_at_all_successes_and_none_is_closed(trials: int) -> None:
+    """Wilson (1927) score interval at the edges (``statistics.py`` module docstring): at
+    ``p = 1`` the formula gives ``[n / (n + z^2), 1]`` and at ``p = 0`` ``[0, z^2 / (n +
+    z^2)]`` exactly (the square root reduces to ``z / (2n)``); the upper end at ``k = n``
+    is exactly 1, not a rounding of it, and ``low(k) = 1 - high(n - k)`` (symmetry)."""
+    z2 = float(stats.norm.ppf(0.975)) ** 2
+    every, none = wilson_interval(trials, trials), wilson_interval(0, trials)
+    assert every.high == 1.0 and none.low == 0.0
+    assert every.low == pytest.approx(trials / (trials + z2), rel=1e-12)
+    assert none.high == pytest.approx(z2 / (trials + z2), rel=1e-12)
+    for k in range(trials + 1):
+        assert wilson_interval(k, trials).low == pytest.approx(
+            1.0 - wilson_interval(trials - k, trials).high, abs=1e-12
+        )
+
+
+# -- link budget from the scenario (channel/budget.py) -------------------------------------
+def test_scenario_fading_m_is_the_nakagami_shape_and_omega_its_mean(table2_path) -> None:
+    """Nakagami-m power gain (paper Sec. III-D): ``g ~ Gamma(shape m, scale Omega / m)``,
+    mean ``Omega``, variance ``Omega^2 / m`` (Nakagami, 1960). A scenario's ``fading.m``
+    and ``fading.omega`` reach the link budget in those roles: the mean SNR scales by
+    ``Omega`` and the gain's variance is ``Omega^2 / m``."""
+    overrides = ["channel.uplink.fading.m=2.5", "channel.uplink.fading.omega=0.7"]
+    link = load_scenario(table2_path, overrides).points[0].spec.channel.uplink
+    fading = link_budget(link).fading
+    assert (fading.mean, fading.variance) == pytest.approx((0.7, 0.7**2 / 2.5), rel=1e-12)
+    rayleigh = link.fading.model_copy(update={"m": 1.0, "omega": 1.0})
+    unit = link.model_copy(update={"fading": rayleigh})
+    ratio = link_budget(link).snr_linear(1e6) / link_budget(unit).snr_linear(1e6)
+    assert ratio == pytest.approx(0.7, rel=1e-12)
