@@ -58,9 +58,7 @@ def test_shipped_scenario_reproduces_its_committed_report(path, tmp_path) -> Non
     fresh = _first_replications(_read(out / name), limit)
     expected = _first_replications(_read(committed / name), limit)
     assert len(fresh) > 0
-    (
-        pd.testing.assert_frame_equal(
-            fresh.reset_index(drop=True), expected.reset_index(drop=True), check_exact=True
-        ),
-        f"stale report {committed}: make reports",
+    # a difference here means a changed model or a stale committed report (make reports)
+    pd.testing.assert_frame_equal(
+        fresh.reset_index(drop=True), expected.reset_index(drop=True), check_exact=True
     )
