@@ -1,13 +1,20 @@
 """Base types of the scenario schema: the strict model, stage costs and fault arrivals,
-shared by the main schema and its ``fdr`` and ``cosim`` sections (no import circle)."""
+shared by the main schema and its ``fdr`` and ``cosim`` sections (no import circle).
+
+Rule: every number of every scenario field is finite. :class:`StrictModel` checks each
+field once it is validated (floats, and floats inside lists, tuples and mappings), so
+``.nan``, ``.inf`` and overflowed values are refused at load with their YAML path; the
+quantity parsers in :mod:`gocfdr_des.units` refuse them in quantity strings too.
+"""
 
 from __future__ import annotations
 
+import math
 from functools import lru_cache
 from pathlib import Path
 from typing import Literal
 
-from pydantic import BaseModel, ConfigDict, Field, model_validator
+from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
 from gocfdr_des.scenario.quantities import DurationS, FrequencyHz
 
@@ -16,6 +23,33 @@ class StrictModel(BaseModel):
     """Frozen, no unknown keys, fields addressable by their YAML alias or Python name."""
 
     model_config = ConfigDict(extra="forbid", frozen=True, populate_by_name=True)
+
+    @field_validator("*", mode="after")
+    @classmethod
+    def _finite(cls, value: object) -> object:
+        where = _non_finite(value)
+        if where is not None:
+            raise ValueError(
+                f"{where[1]!r}{where[0]} is not a finite number (NaN and infinity are refused)"
+            )
+        return value
+
+
+def _non_finite(value: object, where: str = "") -> tuple[str, float] | None:
+    """The first NaN or infinity inside ``value`` as (its place, the number), else None."""
+    if isinstance(value, float):
+        return None if math.isfinite(value) else (where and f" at {where}", value)
+    if isinstance(value, list | tuple):
+        for index, item in enumerate(value):
+            found = _non_finite(item, f"{where}[{index}]")
+            if found:
+                return found
+    elif isinstance(value, dict):
+        for key, item in value.items():
+            found = _non_finite(item, f"{where}.{key}" if where else str(key))
+            if found:
+                return found
+    return None
 
 
 class StageCostConfig(StrictModel):
