@@ -38,6 +38,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
         workers=args.workers,
         dask_address=args.dask,
         resume=args.resume,
+        limits=not args.no_limits,
     )
     if not hasattr(result, "thresholds"):  # an FDR run
         if not args.quiet:
@@ -59,7 +60,7 @@ def _cmd_validate(args: argparse.Namespace) -> int:
     from gocfdr_des.scenario.loader import load_scenario
 
     for path in args.scenario:
-        scenario = load_scenario(path, args.set)
+        scenario = load_scenario(path, args.set, limits=not args.no_limits)
         what = (
             f"framework(s) via fdr, task {scenario.spec.fdr.task!r}"
             if scenario.spec.fdr
@@ -148,6 +149,11 @@ def build_parser() -> argparse.ArgumentParser:
             default=[],
             metavar="KEY=VALUE",
             help="override a dotted YAML key, e.g. channel.uplink.bandwidth='24 MHz'",
+        )
+        p.add_argument(
+            "--no-limits",
+            action="store_true",
+            help="lift the sweep-size, work and memory limits (gocfdr_des.scenario.limits)",
         )
 
     p = sub.add_parser("run", help="simulate a scenario and write tables, plots and a report")

@@ -24,6 +24,7 @@ from pydantic import ValidationError
 
 from gocfdr_des.errors import ScenarioError
 from gocfdr_des.scenario.errors import format_validation_error
+from gocfdr_des.scenario.limits import MAX_SWEEP_POINTS, check_point, check_total
 from gocfdr_des.scenario.schema import DeviceConfig, ScenarioSpec
 from gocfdr_des.scenario.sweep import expand_sweep
 
@@ -326,8 +327,13 @@ def _with_base(raw: Any, path: Path, depth: int = 0) -> dict[str, Any]:
     return _deep_merge(base, {k: v for k, v in raw.items() if k != "base"})
 
 
-def load_scenario(path: str | Path, overrides: list[str] | None = None) -> Scenario:
-    """Load, override, validate and expand a scenario file (the only way into the engine)."""
+def load_scenario(
+    path: str | Path, overrides: list[str] | None = None, *, limits: bool = True
+) -> Scenario:
+    """Load, override, validate and expand a scenario file (the only way into the engine).
+
+    With ``limits`` (the default) the sweep size and each point's estimated work and memory
+    are checked against :mod:`gocfdr_des.scenario.limits`."""
     path = Path(path)
     raw = _with_base(read_yaml(path), path)
     for text in overrides or []:
@@ -346,7 +352,9 @@ def load_scenario(path: str | Path, overrides: list[str] | None = None) -> Scena
     spec = validate_spec(raw, base_dir=base_dir, source=str(path))
     base = {k: v for k, v in raw.items() if k != "sweep"}
     points = []
-    for index, point_overrides in enumerate(expand_sweep(spec.sweep, source=str(path))):
+    max_points = MAX_SWEEP_POINTS if limits else None
+    expanded = expand_sweep(spec.sweep, source=str(path), max_points=max_points)
+    for index, point_overrides in enumerate(expanded):
         data = copy.deepcopy(base)
         for key, value in point_overrides.items():
             set_dotted(data, key, value, path=f"sweep.{key}")
@@ -355,4 +363,16 @@ def load_scenario(path: str | Path, overrides: list[str] | None = None) -> Scena
             data, base_dir=base_dir, source=str(path), prefix=f"sweep point {index} ({label})"
         )
         points.append(Point(index, point_overrides, point_spec))
+    if limits:
+        estimates = []
+        for point in points:
+            label = ", ".join(f"{k}={v}" for k, v in point.overrides.items())
+            try:
+                estimates.append(check_point(point.spec, label=label and f"sweep point {label}"))
+            except ScenarioError as exc:
+                raise ScenarioError(str(exc), source=str(path)) from None
+        try:
+            check_total(estimates)
+        except ScenarioError as exc:
+            raise ScenarioError(str(exc), source=str(path)) from None
     return Scenario(spec, tuple(points), str(path), base_dir, raw)

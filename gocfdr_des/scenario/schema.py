@@ -40,10 +40,18 @@ class FadingConfig(StrictModel):
     """
 
     model: Literal["nakagami"] = "nakagami"
-    m: float = Field(1.0, ge=0.5, description="shape parameter (1 = Rayleigh)")
-    omega: float = Field(1.0, gt=0, description="scale parameter Omega = E[g]")
+    m: float = Field(1.0, ge=0.5, le=1e4, description="shape parameter (1 = Rayleigh), 0.5 to 1e4")
+    omega: float = Field(
+        1.0, gt=0, le=1e6, description="scale parameter Omega = E[g], > 0 and at most 1e6 (60 dB)"
+    )
     mode: Literal["mean", "block"] = "mean"
-    coherence_time_s: DurationS = Field(0.01, alias="coherence_time", gt=0)
+    coherence_time_s: DurationS = Field(
+        0.01,
+        alias="coherence_time",
+        gt=0,
+        description="block length of mode 'block'; horizon / coherence_time blocks per UE "
+        "count against the work limit (see `gocfdr_des.scenario.limits`)",
+    )
 
 
 class StepsProfileConfig(StrictModel):
@@ -88,12 +96,22 @@ class BandwidthProfileConfig(StrictModel):
 class LinkConfig(StrictModel):
     """One radio direction (Sec. III-D)."""
 
-    carrier_hz: FrequencyHz = Field(alias="carrier", gt=0)
-    distance_m: LengthM = Field(alias="distance", gt=0)
-    tx_power_dbm: PowerDbm = Field(alias="tx_power")
-    noise_psd_dbm_per_hz: PsdDbmPerHz = Field(-174.0, alias="noise_psd")
-    noise_figure_db: RatioDb = Field(0.0, alias="noise_figure", ge=0)
-    bandwidth_hz: FrequencyHz = Field(alias="bandwidth", gt=0)
+    carrier_hz: FrequencyHz = Field(
+        alias="carrier", gt=0, le=1e12, description="required; carrier frequency, at most 1 THz"
+    )
+    distance_m: LengthM = Field(alias="distance", gt=0, description="required; UE to edge AP")
+    tx_power_dbm: PowerDbm = Field(
+        alias="tx_power", ge=-100, le=100, description="required; -100 dBm to 100 dBm (10 MW)"
+    )
+    noise_psd_dbm_per_hz: PsdDbmPerHz = Field(
+        -174.0, alias="noise_psd", ge=-250, le=0, description="-250 to 0 dBm/Hz (thermal: -174)"
+    )
+    noise_figure_db: RatioDb = Field(
+        0.0, alias="noise_figure", ge=0, le=60, description="receiver noise figure, 0 to 60 dB"
+    )
+    bandwidth_hz: FrequencyHz = Field(
+        alias="bandwidth", gt=0, le=1e12, description="required; > 0 and at most 1 THz"
+    )
     path_loss: str = Field("inf_dl", description="path-loss model name, see `gocfdr link --help`")
     check_validity: bool = Field(
         True, description="reject distances/carriers outside the model's stated validity range"
@@ -300,7 +318,12 @@ class ReplicationsConfig(StrictModel):
 
 class StatisticsConfig(StrictModel):
     deadline_s: DurationS = Field(0.2, alias="deadline", gt=0)
-    quantiles: list[float] = Field(default_factory=lambda: [0.05, 0.5, 0.9, 0.95, 0.99])
+    quantiles: list[float] = Field(
+        default_factory=lambda: [0.05, 0.5, 0.9, 0.95, 0.99],
+        min_length=1,
+        max_length=99,
+        description="latency quantiles reported, each in (0, 1); 1 to 99 of them",
+    )
     confidence: float = Field(0.95, gt=0, lt=1)
 
     @field_validator("quantiles")

@@ -33,15 +33,17 @@ def run(
     workers: int | None = None,
     dask_address: str | None = None,
     resume: bool = False,
+    limits: bool = True,
 ) -> RunResult | FdrRunResult:
     """Simulate every sweep point; write the kind's tables, thresholds and reports.
 
     ``executor`` is ``serial``, ``processes`` (the default; one worker per core unless
     ``workers`` is given) or ``dask`` (``dask_address`` of a scheduler, or a local
     cluster). The same seed gives the same results whatever the executor and worker count.
+    ``limits=False`` lifts the work and memory limits of :mod:`gocfdr_des.scenario.limits`.
     """
     if not isinstance(scenario, Scenario):
-        scenario = load_scenario(scenario, overrides)
+        scenario = load_scenario(scenario, overrides, limits=limits)
     kind = kind_of(scenario.spec)
     manifest = provenance.manifest(scenario, kind.name, executor, workers)
     point_store = prepare_point_store(out_dir, manifest, resume)
