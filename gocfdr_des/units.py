@@ -54,6 +54,12 @@ def _unit(text: str) -> pint.Unit:
     return _UREG.Unit(text.replace("^", "**"))
 
 
+@lru_cache(maxsize=1024)
+def _factor(unit: str, canonical: str) -> float:
+    """How many ``canonical`` units one ``unit`` is (the quantities here have no offset)."""
+    return float(_UREG.Quantity(1.0, _unit(unit)).to(canonical).magnitude)
+
+
 def finite(number: float, text: object, *, path: str = "") -> float:
     """``number`` if it is finite, else a :class:`ScenarioError` naming ``text``."""
     if not math.isfinite(number):
@@ -120,12 +126,12 @@ def to_canonical(value: object, dimension: str, *, path: str = "") -> float:
     magnitude, own_unit = parse_quantity(value, path=path)
     if not own_unit:
         return magnitude
-    quantity = _UREG.Quantity(magnitude, _unit(own_unit))
     try:
-        converted = float(quantity.to(unit).magnitude) if unit else float(quantity.to("").magnitude)
+        converted = magnitude * _factor(own_unit, unit)
     except pint.DimensionalityError:
+        dimensionality = _UREG.Quantity(1.0, _unit(own_unit)).dimensionality
         raise ScenarioError(
-            f"{_shown(value)} has units of {quantity.dimensionality}, expected {dimension} "
+            f"{_shown(value)} has units of {dimensionality}, expected {dimension} "
             f"(convertible to {unit or 'a plain number'})",
             path=path,
         ) from None

@@ -37,7 +37,11 @@ MAX_DEPTH = 64
 MAX_NODES = 100_000
 
 
-class _UniqueKeyLoader(yaml.SafeLoader):
+_SafeLoader = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+_CACHE: dict[tuple[str, int, int], Any] = {}
+
+
+class _UniqueKeyLoader(_SafeLoader):  # type: ignore[misc,valid-type]
     """The safe loader, refusing a key given twice in one mapping."""
 
     def construct_mapping(self, node: yaml.MappingNode, deep: bool = False) -> dict[Any, Any]:
@@ -121,8 +125,27 @@ class Scenario:
 
 
 def read_yaml(path: Path, *, what: str = "scenario") -> Any:
+    """The data of a YAML file, by the rules in the module docstring (a fresh copy each call;
+    the parse is cached per file, size and modification time, so sweep points that include
+    the same profile read it once)."""
     if not path.is_file():
         raise ScenarioError(f"{what} file not found", source=str(path))
+    try:
+        stat = path.stat()
+        key = (str(path.resolve()), stat.st_mtime_ns, stat.st_size)
+    except OSError:
+        key = None
+    if key is not None and key in _CACHE:
+        return copy.deepcopy(_CACHE[key])
+    data = _read_yaml(path, what=what)
+    if key is not None:
+        if len(_CACHE) > 64:
+            _CACHE.clear()
+        _CACHE[key] = copy.deepcopy(data)
+    return data
+
+
+def _read_yaml(path: Path, *, what: str) -> Any:
     try:
         with path.open("rb") as handle:
             raw = handle.read(MAX_FILE_BYTES + 1)
@@ -184,6 +207,17 @@ def set_dotted(data: dict[str, Any], key: str, value: Any, *, path: str) -> None
             raise ScenarioError(f"{part!r} in {key!r} is not a mapping", path=path)
         node = child
     node[parts[-1]] = value
+
+
+def _copy_path(data: dict[str, Any], key: str) -> None:
+    """Shallow-copy the mappings along ``a.b.c`` so that setting it leaves the source intact."""
+    node = data
+    for part in key.split(".")[:-1]:
+        child = node.get(part)
+        if not isinstance(child, dict):
+            return
+        node[part] = child = dict(child)
+        node = child
 
 
 def parse_override(text: str) -> tuple[str, Any]:
@@ -355,8 +389,9 @@ def load_scenario(
     max_points = MAX_SWEEP_POINTS if limits else None
     expanded = expand_sweep(spec.sweep, source=str(path), max_points=max_points)
     for index, point_overrides in enumerate(expanded):
-        data = copy.deepcopy(base)
+        data = dict(base)  # validate_spec copies deeply; copy here only what is overridden
         for key, value in point_overrides.items():
+            _copy_path(data, key)
             set_dotted(data, key, value, path=f"sweep.{key}")
         label = ", ".join(f"{k}={v}" for k, v in point_overrides.items())
         point_spec = validate_spec(
