@@ -78,30 +78,67 @@ def _cmd_schema(args: argparse.Namespace) -> int:
 
 
 def _cmd_link(args: argparse.Namespace) -> int:
+    """The link budget of one link; every argument takes a number and a unit, or a bare
+    number in the canonical unit (Hz, m, dBm, dBm/Hz, dB, byte), within the ranges the
+    scenario schema enforces (:class:`gocfdr_des.scenario.schema.LinkConfig`)."""
     from gocfdr_des import units
     from gocfdr_des.channel.budget import LinkBudget
     from gocfdr_des.channel.fading import NakagamiPowerGain
     from gocfdr_des.channel.pathloss import check_model_name
 
-    budget = LinkBudget(
-        carrier_hz=_positive(
-            units.to_canonical(args.carrier, "frequency", path="--carrier"), "--carrier"
-        ),
-        distance_m=_positive(
-            units.to_canonical(args.distance, "length", path="--distance"), "--distance"
-        ),
-        tx_power_dbm=units.power_dbm(args.tx_power, path="--tx-power"),
-        path_loss_model=check_model_name(args.model, path="--model"),
-        noise_psd_dbm_per_hz=units.psd_dbm_per_hz(args.noise_psd, path="--noise-psd"),
-        noise_figure_db=units.ratio_db(args.noise_figure, path="--noise-figure"),
-        fading=NakagamiPowerGain(m=args.m, omega=args.omega),
-        check_validity=not args.no_validity_check,
+    carrier_hz = _within(
+        units.to_canonical(args.carrier, "frequency", path="--carrier"), "--carrier", "Hz", 0, 1e12
     )
-    bandwidth_hz = _positive(
-        units.to_canonical(args.bandwidth, "frequency", path="--bandwidth"), "--bandwidth"
+    distance_m = _within(
+        units.to_canonical(args.distance, "length", path="--distance"), "--distance", "m", 0, None
     )
-    payload_bytes = units.to_canonical(args.payload, "information", path="--payload")
-    point = budget.at(bandwidth_hz)
+    tx_power_dbm = _within(
+        units.power_dbm(args.tx_power, path="--tx-power"), "--tx-power", "dBm", -100, 100, True
+    )
+    noise_psd = _within(
+        units.psd_dbm_per_hz(args.noise_psd, path="--noise-psd"),
+        "--noise-psd",
+        "dBm/Hz",
+        -250,
+        0,
+        True,
+    )
+    noise_figure = units.ratio_db(args.noise_figure, path="--noise-figure")
+    noise_figure = _within(noise_figure, "--noise-figure", "dB", 0, 60, True)
+    m = _within(units.finite(args.m, args.m, path="--m"), "--m", "", 0.5, 1e4, True)
+    omega = _within(units.finite(args.omega, args.omega, path="--omega"), "--omega", "", 0, 1e6)
+    bandwidth_hz = _within(
+        units.to_canonical(args.bandwidth, "frequency", path="--bandwidth"),
+        "--bandwidth",
+        "Hz",
+        0,
+        1e12,
+    )
+    payload_bytes = _within(
+        units.to_canonical(args.payload, "information", path="--payload"),
+        "--payload",
+        "byte",
+        0,
+        None,
+        True,
+    )
+    try:
+        budget = LinkBudget(
+            carrier_hz=carrier_hz,
+            distance_m=distance_m,
+            tx_power_dbm=tx_power_dbm,
+            path_loss_model=check_model_name(args.model, path="--model"),
+            noise_psd_dbm_per_hz=noise_psd,
+            noise_figure_db=noise_figure,
+            fading=NakagamiPowerGain(m=m, omega=omega),
+            check_validity=not args.no_validity_check,
+        )
+        point = budget.at(bandwidth_hz)
+    except ScenarioError as exc:
+        # the path-loss range rule names the YAML key; on the command line it is a flag
+        raise ScenarioError(
+            str(exc).replace("set check_validity: false", "pass --no-validity-check")
+        ) from None
     out = {
         **point.as_dict(),
         "payload_bytes": payload_bytes,
@@ -117,9 +154,20 @@ def _cmd_link(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
-def _positive(value: float, flag: str) -> float:
-    if not value > 0:
-        raise ScenarioError(f"{value:g} must be > 0", path=flag)
+def _within(
+    value: float,
+    flag: str,
+    unit: str,
+    low: float,
+    high: float | None,
+    low_inclusive: bool = False,
+) -> float:
+    """``value`` if it lies in the range (``low`` exclusive unless ``low_inclusive``)."""
+    above = value >= low if low_inclusive else value > low
+    if not above or (high is not None and value > high):
+        sign = ">=" if low_inclusive else ">"
+        rule = f"{sign} {low:g}" + (f" and <= {high:g}" if high is not None else "")
+        raise ScenarioError(f"{value:g} {unit} must be {rule} {unit}".replace("  ", " "), path=flag)
     return value
 
 
@@ -194,18 +242,30 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("schema", help="print the scenario JSON Schema")
     p.set_defaults(func=_cmd_schema)
 
-    p = sub.add_parser("link", help="print a link budget (Sec. III-D)")
-    p.add_argument("--carrier", default="3.5 GHz")
-    p.add_argument("--distance", default="50 m")
-    p.add_argument("--tx-power", default="24 dBm")
-    p.add_argument("--bandwidth", default="1 MHz")
-    p.add_argument("--noise-psd", default="-174 dBm/Hz")
-    p.add_argument("--noise-figure", default="0 dB")
+    p = sub.add_parser(
+        "link",
+        help="print a link budget (Sec. III-D)",
+        description="Print the link budget of one link. Every value takes a number and a unit "
+        "('24 MHz') or a bare number in the unit shown (Hz, m, dBm, dBm/Hz, dB, byte).",
+        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+    )
+    p.add_argument("--carrier", default="3.5 GHz", help="carrier frequency (bare number: Hz)")
+    p.add_argument("--distance", default="50 m", help="UE to AP distance (bare number: m)")
+    p.add_argument("--tx-power", default="24 dBm", help="transmit power (bare number: dBm)")
+    p.add_argument("--bandwidth", default="1 MHz", help="bandwidth (bare number: Hz)")
+    p.add_argument("--noise-psd", default="-174 dBm/Hz", help="noise density (bare: dBm/Hz)")
+    p.add_argument("--noise-figure", default="0 dB", help="noise figure (bare number: dB)")
     p.add_argument("--model", default="inf_dl_own", help="path-loss model name")
     p.add_argument("--m", type=float, default=1.0, help="Nakagami shape")
     p.add_argument("--omega", type=float, default=1.0, help="Nakagami scale (mean power gain)")
-    p.add_argument("--payload", default="0 byte", help="payload, e.g. '10368000 byte' or '1 MB'")
-    p.add_argument("--no-validity-check", action="store_true")
+    p.add_argument(
+        "--payload", default="0 byte", help="payload, e.g. '10368000 byte' or '1 MB' (bare: byte)"
+    )
+    p.add_argument(
+        "--no-validity-check",
+        action="store_true",
+        help="extrapolate the path-loss model outside its stated distance and carrier range",
+    )
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(func=_cmd_link)
 

@@ -33,6 +33,7 @@ _NUMBER = r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?"
 _DB_RE = re.compile(rf"^\s*({_NUMBER})\s*(dBm|dBW|dB)\s*(/\s*Hz)?\s*$")
 _UNIT_NAME = r"[A-Za-z_\u00b5\u03bc\u00b0\u2126%]+(?:\^[-+]?\d)?"
 _UNIT = rf"{_UNIT_NAME}(?:\s*[/*]\s*{_UNIT_NAME})*"
+_BARE_RE = re.compile(rf"^\s*{_NUMBER}\s*$")
 #: the whole grammar of a quantity string: one number, then at most one unit expression
 QUANTITY_RE = re.compile(rf"^\s*({_NUMBER})\s*({_UNIT})?\s*$")
 #: longest quantity string accepted (``'10368000 byte'`` is 13)
@@ -144,6 +145,9 @@ def power_dbm(value: object, *, path: str = "") -> float:
     """A power in dBm from ``"24 dBm"``, ``"-6 dBW"``, ``"0.25 W"`` or a bare number (dBm)."""
     if isinstance(value, int | float) and not isinstance(value, bool):
         return _bare(value, path=path)
+    if isinstance(value, str) and _BARE_RE.match(value):
+        value = _bare(float(value), path=path)  # a bare number in a string: same unit
+        return value
     if isinstance(value, str):
         match = _DB_RE.match(value)
         if match:
@@ -162,6 +166,9 @@ def psd_dbm_per_hz(value: object, *, path: str = "") -> float:
     """A power spectral density in dBm/Hz from ``"-174 dBm/Hz"`` or a bare number (dBm/Hz)."""
     if isinstance(value, int | float) and not isinstance(value, bool):
         return _bare(value, path=path)
+    if isinstance(value, str) and _BARE_RE.match(value):
+        value = _bare(float(value), path=path)  # a bare number in a string: same unit
+        return value
     if isinstance(value, str):
         match = _DB_RE.match(value)
         if match and match.group(3) and match.group(2) in ("dBm", "dBW"):
@@ -176,6 +183,9 @@ def ratio_db(value: object, *, path: str = "") -> float:
     """A ratio in dB from ``"7 dB"`` or a bare number (dB)."""
     if isinstance(value, int | float) and not isinstance(value, bool):
         return _bare(value, path=path)
+    if isinstance(value, str) and _BARE_RE.match(value):
+        value = _bare(float(value), path=path)  # a bare number in a string: same unit
+        return value
     if isinstance(value, str):
         match = _DB_RE.match(value)
         if match and match.group(2) == "dB" and not match.group(3):
@@ -197,9 +207,7 @@ def split_magnitude_unit(value: object, *, path: str = "") -> tuple[float, str]:
             return number, match.group(2) + ("/Hz" if match.group(3) else "")
         magnitude, unit = parse_quantity(value, path=path)
         return magnitude, (f"{_unit(unit):~}" if unit else "")
-    raise ScenarioError(
-        f"expected a number or a quantity string, got {_shown(value)}", path=path
-    )
+    raise ScenarioError(f"expected a number or a quantity string, got {_shown(value)}", path=path)
 
 
 def convert_magnitude(value: object, unit: str, *, path: str = "") -> float:

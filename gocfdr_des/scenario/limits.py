@@ -27,8 +27,8 @@ Limits (module constants, documented in the JSON Schema descriptions):
   :data:`MAX_UES` on the counts themselves.
 
 The limits sit well above every shipped scenario (the largest, the 100-point x
-1000-replication benchmark, estimates about 2.3e10 events over the run and 2.3e5 per replication) and below what a 24 GiB,
-two-core machine can finish in a day.
+1000-replication benchmark, estimates about 2.3e10 events over the run and 2.3e5 per
+replication) and below what a 24 GiB, two-core machine can finish in a day.
 """
 
 from __future__ import annotations
@@ -120,7 +120,9 @@ def estimate(spec: ScenarioSpec) -> Estimate:
             per_ue += blocks
             floats += blocks
     if spec.fdr is not None:
-        per_ue += max(spec.fdr.textual_constraint.check_rate_hz, spec.fdr.spatial_constraint.check_rate_hz) * simulated
+        fdr = spec.fdr
+        check_hz = max(fdr.textual_constraint.check_rate_hz, fdr.spatial_constraint.check_rate_hz)
+        per_ue += check_hz * simulated
     per_cell = 0.0
     for link in links:
         walk = link.bandwidth_profile.random_walk if link.bandwidth_profile else None

@@ -28,7 +28,6 @@ from gocfdr_des.scenario.limits import MAX_SWEEP_POINTS, check_point, check_tota
 from gocfdr_des.scenario.schema import DeviceConfig, ScenarioSpec
 from gocfdr_des.scenario.sweep import expand_sweep
 
-
 #: largest YAML file read (bytes); shipped scenarios are under 20 kB
 MAX_FILE_BYTES = 1 << 20
 #: deepest nesting of mappings and lists in a YAML file
@@ -71,9 +70,7 @@ def _check_size(data: Any, source: str) -> None:
 
     def size(node: Any, depth: int) -> int:
         if depth > MAX_DEPTH:
-            raise ScenarioError(
-                f"YAML nested more than {MAX_DEPTH} levels deep", source=source
-            )
+            raise ScenarioError(f"YAML nested more than {MAX_DEPTH} levels deep", source=source)
         if not isinstance(node, dict | list):
             return 1
         known = sizes.get(id(node))
@@ -170,7 +167,7 @@ def _read_yaml(path: Path, *, what: str) -> Any:
     if "\x00" in text:
         raise ScenarioError(f"{what} file is not text (it holds NUL bytes)", source=str(path))
     try:
-        data = yaml.load(text, Loader=_UniqueKeyLoader)  # noqa: S506 (a SafeLoader)
+        data = yaml.load(text, Loader=_UniqueKeyLoader)
     except RecursionError:
         raise ScenarioError(
             f"YAML nested more than {MAX_DEPTH} levels deep", source=str(path)
