@@ -57,17 +57,31 @@ def _cmd_run(args: argparse.Namespace) -> int:
 
 
 def _cmd_validate(args: argparse.Namespace) -> int:
+    """Load each scenario with the checks ``run`` makes before its first point."""
     from gocfdr_des.scenario.loader import load_scenario
+    from gocfdr_des.studies.preflight import preflight
 
     for path in args.scenario:
         scenario = load_scenario(path, args.set, limits=not args.no_limits)
-        what = (
-            f"framework(s) via fdr, task {scenario.spec.fdr.task!r}"
-            if scenario.spec.fdr
-            else f"schemes: {', '.join(scenario.spec.schemes)}"
-        )
-        print(f"{path}: ok ({len(scenario.points)} sweep point(s), {what})")
+        preflight(scenario)
+        print(f"{path}: ok ({len(scenario.points)} sweep point(s), {_what(scenario)})")
     return EXIT_OK
+
+
+def _what(scenario) -> str:
+    """What a scenario runs, over all its sweep points (tasks, frameworks or schemes)."""
+    if scenario.spec.fdr is None:
+        return f"schemes: {', '.join(scenario.spec.schemes)}"
+    seen: dict[str, list[str]] = {"framework": [], "task": [], "fault": []}
+    for point in scenario.points:
+        fdr = point.spec.fdr
+        for key, value in (("framework", fdr.framework), ("task", fdr.task), ("fault", fdr.fault)):
+            if value not in seen[key]:
+                seen[key].append(value)
+    return "; ".join(
+        f"{key}{'s' if len(values) > 1 else ''}: {', '.join(values)}"
+        for key, values in seen.items()
+    )
 
 
 def _cmd_schema(args: argparse.Namespace) -> int:

@@ -18,6 +18,7 @@ from gocfdr_des.studies import sweep
 from gocfdr_des.studies.executors import run_tasks
 from gocfdr_des.studies.kind import FdrRunResult
 from gocfdr_des.studies.latency.kind import RunResult
+from gocfdr_des.studies.preflight import preflight
 from gocfdr_des.studies.registry import kind_of
 
 __all__ = ["FdrRunResult", "RunResult", "run"]
@@ -44,6 +45,7 @@ def run(
     """
     if not isinstance(scenario, Scenario):
         scenario = load_scenario(scenario, overrides, limits=limits)
+    preflight(scenario)
     kind = kind_of(scenario.spec)
     manifest = provenance.manifest(scenario, kind.name, executor, workers)
     point_store = prepare_point_store(out_dir, manifest, resume)
