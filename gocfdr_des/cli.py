@@ -48,12 +48,18 @@ def _cmd_run(args: argparse.Namespace) -> int:
     if not args.quiet:
         print(f"wrote {args.out}/report.md", file=sys.stderr)
         if "B1_hz" in thresholds:
-            print(
-                f"B1 = {thresholds['B1_hz'] / 1e6:.4g} MHz, "
-                f"B2 = {thresholds['B2_hz'] / 1e6:.4g} MHz",
-                file=sys.stderr,
-            )
+            shown = [_threshold_text(thresholds, name) for name in ("B1", "B2")]
+            print(", ".join(shown), file=sys.stderr)
     return EXIT_OK
+
+
+def _threshold_text(thresholds: dict, name: str) -> str:
+    """``B1 = 24 MHz``, or where no crossing exists, which scheme wins throughout."""
+    value = thresholds.get(f"{name}_hz")
+    if isinstance(value, int | float) and 0 < value < float("inf"):
+        return f"{name} = {value / 1e6:.4g} MHz"
+    note = thresholds.get(f"{name}_note") or "no crossing in the search range"
+    return f"{name}: no crossing ({note})"
 
 
 def _cmd_validate(args: argparse.Namespace) -> int:
