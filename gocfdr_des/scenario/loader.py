@@ -70,7 +70,7 @@ def _check_size(data: Any, source: str) -> None:
 
     def size(node: Any, depth: int) -> int:
         if depth > MAX_DEPTH:
-            raise ScenarioError(f"YAML nested more than {MAX_DEPTH} levels deep", source=source)
+            raise ScenarioError(f"YAML nested too deep (at most {MAX_DEPTH} levels)", source=source)
         if not isinstance(node, dict | list):
             return 1
         known = sizes.get(id(node))
@@ -170,7 +170,7 @@ def _read_yaml(path: Path, *, what: str) -> Any:
         data = yaml.load(text, Loader=_UniqueKeyLoader)
     except RecursionError:
         raise ScenarioError(
-            f"YAML nested more than {MAX_DEPTH} levels deep", source=str(path)
+            f"YAML nested too deep (at most {MAX_DEPTH} levels)", source=str(path)
         ) from None
     except yaml.constructor.ConstructorError as exc:
         mark = exc.problem_mark
@@ -185,6 +185,10 @@ def _read_yaml(path: Path, *, what: str) -> Any:
         mark = getattr(exc, "problem_mark", None)
         where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
         problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
+        if "nesting depth" in str(problem):  # the C parser's own limit
+            raise ScenarioError(
+                f"YAML nested too deep{where} (at most {MAX_DEPTH} levels)", source=str(path)
+            ) from None
         raise ScenarioError(f"YAML syntax error{where}: {problem}", source=str(path)) from None
     _check_size(data, str(path))
     return data
