@@ -55,7 +55,10 @@ def _non_finite(value: object, where: str = "") -> tuple[str, float] | None:
 class StageCostConfig(StrictModel):
     """A stage cost distribution; a bare quantity (``30.81 ms``) is a fixed cost."""
 
-    dist: Literal["fixed", "truncated_normal", "lognormal", "empirical"]
+    dist: Literal["fixed", "truncated_normal", "lognormal", "empirical"] = Field(
+        description="required; fixed needs value, truncated_normal and lognormal mean and std, "
+        "empirical a file"
+    )
     value_s: DurationS | None = Field(None, alias="value", ge=0)
     mean_s: DurationS | None = Field(None, alias="mean", ge=0)
     std_s: DurationS | None = Field(None, alias="std", gt=0)

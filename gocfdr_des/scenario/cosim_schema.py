@@ -34,7 +34,9 @@ class RenderConfig(StrictModel):
 
 
 class CosimConfig(StrictModel):
-    faults: list[FaultType] = Field(min_length=1, description="one per run, drawn uniformly")
+    faults: list[FaultType] = Field(
+        min_length=1, description="required; fault types, one per run, drawn uniformly"
+    )
     fault_window_s: tuple[DurationS, DurationS] = Field((3.0, 15.0), alias="fault_window")
     control_period_s: DurationS = Field(0.01, alias="control_period", gt=0)
     horizon_s: DurationS = Field(180.0, alias="horizon", gt=0)

@@ -91,22 +91,30 @@ class TokensConfig(StrictModel):
 
 
 class TaskObject(StrictModel):
-    name: str
-    position_m: tuple[LengthM, LengthM, LengthM] = Field(alias="position")
-    size_m: tuple[LengthM, LengthM, LengthM] = Field(alias="size")
+    name: str = Field(description="required; as in the triplets")
+    position_m: tuple[LengthM, LengthM, LengthM] = Field(
+        alias="position", description="required; [x, y, z] centre"
+    )
+    size_m: tuple[LengthM, LengthM, LengthM] = Field(
+        alias="size", description="required; [x, y, z] extent"
+    )
     task_relevant: bool = True
 
 
 class TaskConfig(StrictModel):
     """A robotic task as the frameworks see it: its scene, motions and recovery motions."""
 
-    description: str
+    description: str = Field(description="required; the task in words, as prompts see it")
     robots: int = Field(1, ge=1)
-    motion_duration_s: DurationS = Field(alias="motion_duration", gt=0)
-    triplets: list[tuple[str, str, str]] = Field(min_length=1, description="3D-SG at the fault")
-    objects: list[TaskObject] = Field(min_length=1)
+    motion_duration_s: DurationS = Field(
+        alias="motion_duration", gt=0, description="required; duration of one motion"
+    )
+    triplets: list[tuple[str, str, str]] = Field(
+        min_length=1, description="required; 3D-SG at the fault, [subject, relation, object]"
+    )
+    objects: list[TaskObject] = Field(min_length=1, description="required; objects of the scene")
     recovery_execution: dict[FaultType, StageCost] = Field(
-        description="duration of the recovery motion per fault type (t_exe)"
+        description="required; duration of the recovery motion per fault type (t_exe)"
     )
     recovery_actions: dict[FaultType, int] = Field(
         default_factory=lambda: {"object_drop": 3, "placement_noise": 3, "external_disturbance": 2},
@@ -188,9 +196,11 @@ class CommandsConfig(StrictModel):
 class FdrConfig(StrictModel):
     framework: FrameworkId = "goc"
     variant: str = Field("", description="a label for ablation settings, copied to outputs")
-    task: str
-    fault: FaultType
-    tasks: dict[str, TaskConfig] = Field(min_length=1)
+    task: str = Field(description="required; the task of this point, a key of tasks")
+    fault: FaultType = Field(description="required; the fault type of this point")
+    tasks: dict[str, TaskConfig] = Field(
+        min_length=1, description="required; task name -> task, or a YAML file of them"
+    )
     serving: ServingConfig = ServingConfig()
     tokens: TokensConfig = TokensConfig()
     commands: CommandsConfig = CommandsConfig()

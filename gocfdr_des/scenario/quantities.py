@@ -1,4 +1,8 @@
-"""Annotated pydantic field types for physical quantities (values accept units)."""
+"""Annotated pydantic field types for physical quantities (values accept units).
+
+A quantity is one number and one unit (``'24 MHz'``) or a bare number in the canonical unit;
+arithmetic, extra words, NaN and infinity are refused (rules in :mod:`gocfdr_des.units`).
+"""
 
 from __future__ import annotations
 
@@ -16,7 +20,8 @@ def _quantity(dimension: str, example: str) -> object:
     unit = units.CANONICAL_UNITS[dimension]
     schema = {
         "anyOf": [{"type": "number"}, {"type": "string"}],
-        "description": f"{dimension} quantity, e.g. '{example}'; a bare number is in {unit}",
+        "description": f"{dimension} quantity: one number and one unit, e.g. '{example}', "
+        f"or a bare number in {unit}; finite, no arithmetic",
     }
     return Annotated[float, BeforeValidator(parse), WithJsonSchema(schema)]
 

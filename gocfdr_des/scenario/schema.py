@@ -55,8 +55,12 @@ class FadingConfig(StrictModel):
 
 
 class StepsProfileConfig(StrictModel):
-    times_s: list[DurationS] = Field(alias="times", min_length=1)
-    values_hz: list[FrequencyHz] = Field(alias="values", min_length=1)
+    times_s: list[DurationS] = Field(
+        alias="times", min_length=1, description="required; step times, from 0 s, increasing"
+    )
+    values_hz: list[FrequencyHz] = Field(
+        alias="values", min_length=1, description="required; bandwidth from each time on"
+    )
 
     @model_validator(mode="after")
     def _shape(self) -> StepsProfileConfig:
@@ -147,16 +151,22 @@ class LinkConfig(StrictModel):
 
 
 class ChannelConfig(StrictModel):
-    uplink: LinkConfig
-    downlink: LinkConfig | None = None
+    uplink: LinkConfig = Field(description="required; UE to edge (carries the sensing payload)")
+    downlink: LinkConfig | None = Field(None, description="edge to UE (default: none)")
 
 
 class CameraConfig(StrictModel):
     """RGB-D camera of the UE (Sec. III-A, Table I)."""
 
-    width_px: int = Field(alias="width", gt=0)
-    height_px: int = Field(alias="height", gt=0)
-    fps_hz: FrequencyHz = Field(alias="fps", gt=0)
+    width_px: int = Field(alias="width", gt=0, description="required; image width, pixels")
+    height_px: int = Field(alias="height", gt=0, description="required; image height, pixels")
+    fps_hz: FrequencyHz = Field(
+        alias="fps",
+        gt=0,
+        description="required; capture rate. With the defaults (fault_time 0, random_phase "
+        "false) the fault meets the first capture, so the rate barely matters; "
+        "fps x simulated time x UEs counts against the work limit",
+    )
     rgb_bytes_per_px: int = Field(3, alias="rgb_bytes_per_pixel", ge=0)
     depth_bytes_per_px: int = Field(2, alias="depth_bytes_per_pixel", ge=0)
     first_capture_s: DurationS = Field(0.0, alias="first_capture", ge=0)
@@ -199,14 +209,18 @@ class DeviceConfig(StrictModel):
 
 
 class HardwareConfig(StrictModel):
-    ue: DeviceConfig
-    edge: DeviceConfig
+    ue: DeviceConfig = Field(description="required; the UE's device (profile file and/or stages)")
+    edge: DeviceConfig = Field(description="required; the edge server's device")
 
 
 class SceneGraphRepr(StrictModel):
     """3D-SG: the byte length of the serialized triplet text of an example scene (Sec. III-C)."""
 
-    example_triplets: list[tuple[str, str, str]] = Field(min_length=1)
+    example_triplets: list[tuple[str, str, str]] = Field(
+        min_length=1,
+        description="required; [subject, relation, object] triplets, e.g. "
+        "[red workpiece, standing on, table]",
+    )
     encoding: Literal["utf-8", "ascii", "utf-16"] = "utf-8"
 
 
@@ -214,8 +228,8 @@ class EdgePointsRepr(StrictModel):
     """Object edge points: points per object x objects x bytes per point (Sec. IV-B)."""
 
     points_per_object: int = Field(512, gt=0)
-    objects: int = Field(gt=0)
-    bytes_per_point: int = Field(gt=0)
+    objects: int = Field(gt=0, description="required; objects in the scene")
+    bytes_per_point: int = Field(gt=0, description="required; e.g. 32 (float32 xyz + rgb + ...)")
 
 
 class PointCloudRepr(StrictModel):
@@ -223,7 +237,7 @@ class PointCloudRepr(StrictModel):
 
     points: int | None = Field(None, gt=0)
     decimation: int | None = Field(None, ge=1, description="keep every n-th pixel per axis")
-    bytes_per_point: int = Field(gt=0)
+    bytes_per_point: int = Field(gt=0, description="required; bytes of one point")
 
     @model_validator(mode="after")
     def _one_size(self) -> PointCloudRepr:
@@ -233,8 +247,8 @@ class PointCloudRepr(StrictModel):
 
 
 class RepresentationsConfig(StrictModel):
-    scene_graph: SceneGraphRepr
-    edge_points: EdgePointsRepr
+    scene_graph: SceneGraphRepr = Field(description="required; the 3D scene graph's triplets")
+    edge_points: EdgePointsRepr = Field(description="required; object edge points")
     point_cloud: PointCloudRepr | None = None
     edge_input: Literal["rgbd", "point_cloud"] = Field(
         "rgbd", description="what the edge scheme uplinks: raw RGB-D frames or the point cloud"
@@ -264,13 +278,21 @@ class SimulationConfig(StrictModel):
     )
     queue_capacity: int = Field(4, ge=1)
     max_in_flight: int = Field(1, ge=1, description="frames in the pipeline at once")
-    horizon_s: DurationS = Field(600.0, alias="horizon", gt=0)
+    horizon_s: DurationS = Field(
+        600.0,
+        alias="horizon",
+        gt=0,
+        description="simulated time after the last fault; each scheme's analytic detection "
+        "latency must fit in it",
+    )
 
 
 class PlacementConfig(StrictModel):
     """UEs placed uniformly at random in a rectangular hall, the edge AP at ``edge_at``."""
 
-    hall_m: tuple[LengthM, LengthM] = Field(alias="hall")
+    hall_m: tuple[LengthM, LengthM] = Field(
+        alias="hall", description="required; [width, depth] of the hall, e.g. [40 m, 20 m]"
+    )
     edge_at_m: tuple[LengthM, LengthM] | None = Field(None, alias="edge_at")
     height_difference_m: LengthM = Field(0.0, alias="height_difference", ge=0)
     min_distance_m: LengthM = Field(1.0, alias="min_distance", gt=0)
@@ -279,7 +301,7 @@ class PlacementConfig(StrictModel):
 class CellConfig(StrictModel):
     """A factory cell: N UEs sharing the uplink and the edge server (issue: cells)."""
 
-    ues: int = Field(1, ge=1)
+    ues: int = Field(1, ge=1, description="UEs in the cell; at most 10,000 unless --no-limits")
     distances_m: list[LengthM] | None = Field(None, alias="distances")
     placement: PlacementConfig | None = None
     faults: FaultsConfig = FaultsConfig()
@@ -304,7 +326,9 @@ class CellConfig(StrictModel):
 class ReplicationsConfig(StrictModel):
     """Independent replications: a fixed count, or until the mean is precise enough."""
 
-    count: int = Field(1, ge=1)
+    count: int = Field(
+        1, ge=1, description="replications per point; at most 1,000,000 unless --no-limits"
+    )
     target_rel_half_width: float | None = Field(None, gt=0, description="of the 95 % CI")
     target_abs_half_width_s: DurationS | None = Field(None, alias="target_abs_half_width", gt=0)
     min_count: int = Field(10, ge=2)
@@ -365,29 +389,48 @@ class ThresholdsConfig(StrictModel):
 class ReportConfig(StrictModel):
     curve_min_hz: FrequencyHz | None = Field(None, alias="curve_min", gt=0)
     curve_max_hz: FrequencyHz | None = Field(None, alias="curve_max", gt=0)
-    curve_points: int = Field(241, ge=2)
+    curve_points: int = Field(
+        241, ge=2, description="points of the analytic curves; at most 100,000 unless --no-limits"
+    )
     reference: str | None = Field(None, description="paper values to compare against (YAML)")
     trace: bool = Field(True, description="record every frame and stage of replication 0")
-    bootstrap: int = Field(200, ge=0, description="bootstrap resamples for B1/B2 under fading")
+    bootstrap: int = Field(
+        200,
+        ge=0,
+        description="bootstrap resamples for B1/B2 under fading; at most 100,000 "
+        "unless --no-limits",
+    )
 
 
 class SweepConfig(StrictModel):
     """Sweep over dotted YAML keys: ``grid`` (cartesian product) and/or ``zip`` (lock-step)."""
 
-    grid: dict[str, Any] = Field(default_factory=dict)
-    zip: dict[str, Any] = Field(default_factory=dict)
+    grid: dict[str, Any] = Field(
+        default_factory=dict,
+        description="dotted key -> list of values, or {linspace|logspace: {start, stop, num}} "
+        "with start and stop as values with units (not exponents); cartesian product. At most "
+        "10,000 points in the whole sweep unless --no-limits",
+    )
+    zip: dict[str, Any] = Field(
+        default_factory=dict,
+        description="dotted key -> values as in grid, advanced in lock-step (equal lengths)",
+    )
 
 
 class ScenarioSpec(StrictModel):
     """A whole scenario, validated."""
 
-    name: str = Field(pattern=r"^[A-Za-z0-9_.-]+$")
+    name: str = Field(
+        pattern=r"^[A-Za-z0-9_.-]+$", description="required; letters, digits, '_', '.', '-'"
+    )
     description: str = ""
     seed: int = Field(0, ge=0)
-    channel: ChannelConfig
-    camera: CameraConfig
-    hardware: HardwareConfig
-    representations: RepresentationsConfig
+    channel: ChannelConfig = Field(description="required; the radio links (Sec. III-D)")
+    camera: CameraConfig = Field(description="required; the UE's RGB-D camera")
+    hardware: HardwareConfig = Field(description="required; UE and edge compute devices")
+    representations: RepresentationsConfig = Field(
+        description="required; sizes of the uplinked representations"
+    )
     schemes: list[SchemeId] = Field(default_factory=lambda: list(SCHEME_IDS), min_length=1)
     simulation: SimulationConfig = SimulationConfig()
     cell: CellConfig = CellConfig()

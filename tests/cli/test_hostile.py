@@ -228,3 +228,14 @@ def test_validate_names_every_swept_task(capsys) -> None:
     assert main(["validate", FDR]) == 0
     out = capsys.readouterr().out
     assert "tasks: workpiece_sorting, grocery_packing, parcel_palletising" in out
+
+
+def test_schema_describes_required_keys(capsys) -> None:
+    import json
+
+    assert main(["schema"]) == 0
+    schema = json.loads(capsys.readouterr().out)
+    for name, model in [("ScenarioSpec", schema), *schema["$defs"].items()]:
+        for key in model.get("required", []):
+            field = model["properties"][key]
+            assert "description" in field, f"{name}.{key} has no description"
