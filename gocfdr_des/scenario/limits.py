@@ -62,6 +62,12 @@ class Estimate:
     events: float
     replications: int
     bytes_per_replication: float
+    parts: tuple[tuple[str, float], ...] = ()
+
+    @property
+    def largest_part(self) -> str:
+        """The term that dominates ``events``, with the keys that set it."""
+        return max(self.parts, key=lambda part: part[1])[0] if self.parts else "events"
 
     @property
     def total_events(self) -> float:
@@ -106,35 +112,50 @@ def estimate(spec: ScenarioSpec) -> Estimate:
     ues = spec.cell.ues
     if spec.cosim is not None:
         steps = spec.cosim.horizon_s / spec.cosim.control_period_s
-        return Estimate(spec.cosim.horizon_s, steps, spec.replications.count, 0.0)
+        parts = (("control steps (cosim.horizon / cosim.control_period)", steps),)
+        return Estimate(spec.cosim.horizon_s, steps, spec.replications.count, 0.0, parts)
     horizon = spec.simulation.horizon_s
     simulated = _last_fault_s(spec) + horizon
     faults = _fault_count(spec)
     frames = faults if spec.camera.trigger == "fault" else spec.camera.fps_hz * simulated
     per_ue = frames + faults
     floats = faults
+    schemes = 1 if spec.fdr is not None else len(spec.schemes) + (2 if spec.online else 0)
+    parts = [
+        ("camera frames (camera.fps x simulated time x cell.ues)", schemes * ues * frames),
+        ("fault arrivals (cell.faults.rate x cell.duration x cell.ues)", schemes * ues * faults),
+    ]
     links = [spec.channel.uplink] + ([spec.channel.downlink] if spec.channel.downlink else [])
     for link in links:
         if link.fading.mode == "block":
             blocks = simulated / link.fading.coherence_time_s
             per_ue += blocks
             floats += blocks
+            parts.append(
+                ("fading blocks (simulated time / fading.coherence_time)", schemes * ues * blocks)
+            )
     if spec.fdr is not None:
         fdr = spec.fdr
         check_hz = max(fdr.textual_constraint.check_rate_hz, fdr.spatial_constraint.check_rate_hz)
         per_ue += check_hz * simulated
+        parts.append(
+            ("constraint checks (check_rate x simulated time)", ues * check_hz * simulated)
+        )
     per_cell = 0.0
     for link in links:
         walk = link.bandwidth_profile.random_walk if link.bandwidth_profile else None
         if walk is not None:
-            per_cell += (spec.cell.duration_s + horizon) / walk.step_s
+            steps = (spec.cell.duration_s + horizon) / walk.step_s
+            per_cell += steps
+            parts.append(("bandwidth random-walk steps (time / random_walk.step)", schemes * steps))
     if spec.online is not None:
         per_cell += simulated / spec.online.window_s
-    schemes = 1 if spec.fdr is not None else len(spec.schemes) + (2 if spec.online else 0)
+        windows = simulated / spec.online.window_s
+        parts.append(("online windows (simulated time / online.window)", schemes * windows))
     reps = spec.replications
     replications = reps.max_count if reps.precision_driven else reps.count
     events = schemes * (ues * per_ue + per_cell)
-    return Estimate(simulated, events, replications, 8.0 * ues * floats)
+    return Estimate(simulated, events, replications, 8.0 * ues * floats, tuple(parts))
 
 
 def _refuse(what: str, value: float, limit: float, path: str) -> None:
@@ -165,18 +186,16 @@ def check_point(spec: ScenarioSpec, *, label: str = "") -> Estimate:
     where = f"{label}: " if label else ""
     if not est.events <= MAX_EVENTS_PER_REPLICATION:
         raise ScenarioError(
-            f"{where}one replication is estimated at {est.events:.3g} events "
-            f"({est.simulated_s:.3g} simulated s x {spec.cell.ues} UE(s)), above the limit of "
-            f"{MAX_EVENTS_PER_REPLICATION:.3g} {NO_LIMITS_HINT}; lower camera.fps, "
-            "simulation.horizon, fault_time/fault_spread, cell.ues or raise coherence_time",
-            path="<work estimate>",
+            f"work estimate: {where}one replication is estimated at {est.events:.3g} events "
+            f"over {est.simulated_s:.3g} simulated s, above the limit of "
+            f"{MAX_EVENTS_PER_REPLICATION:.3g} {NO_LIMITS_HINT}; most are {est.largest_part}",
         )
     if not est.bytes_per_replication <= MAX_REPLICATION_BYTES:
         raise ScenarioError(
-            f"{where}one replication is estimated to need {est.bytes_per_replication / 2**30:.3g}"
-            f" GiB of random draws (fading blocks, arrivals), above the limit of "
+            f"memory estimate: {where}one replication is estimated to need "
+            f"{est.bytes_per_replication / 2**30:.3g} GiB of random draws (fading blocks, "
+            "arrivals), above the limit of "
             f"{MAX_REPLICATION_BYTES / 2**30:.3g} GiB {NO_LIMITS_HINT}",
-            path="<memory estimate>",
         )
     return est
 
@@ -186,9 +205,9 @@ def check_total(estimates: list[Estimate]) -> None:
     total = sum(est.total_events for est in estimates)
     if not total <= MAX_EVENTS:
         raise ScenarioError(
-            f"the run is estimated at {total:.3g} events ({len(estimates)} point(s) x "
-            f"replications x events), above the limit of {MAX_EVENTS:.3g} {NO_LIMITS_HINT}",
-            path="<work estimate>",
+            f"work estimate: the run is estimated at {total:.3g} events "
+            f"({len(estimates)} point(s) x replications x events), above the limit of "
+            f"{MAX_EVENTS:.3g} {NO_LIMITS_HINT}",
         )
 
 

@@ -50,6 +50,7 @@ OVERRIDES = [
         ["replications.count=1000000000"],
         ["replications.count", "limit"],
     ),
+    ("run_total", TABLE2, ["replications.count=1000000"], ["the run is estimated", "1e+11"]),
     ("bootstrap_1e9", TABLE2, ["report.bootstrap=1.0e+9"], ["report.bootstrap", "limit"]),
     (
         "curve_points_1e8",
