@@ -240,3 +240,11 @@ def test_schema_describes_required_keys(capsys) -> None:
         for key in model.get("required", []):
             field = model["properties"][key]
             assert "description" in field, f"{name}.{key} has no description"
+
+
+def test_merge_keys_are_not_duplicates(tmp_path) -> None:
+    from gocfdr_des.scenario.loader import read_yaml
+
+    path = tmp_path / "merge.yaml"
+    path.write_text("base: &b {x: 1, y: 2}\nother:\n  <<: *b\n  y: 3\n")
+    assert read_yaml(path)["other"] == {"x": 1, "y": 3}
