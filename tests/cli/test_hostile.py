@@ -248,3 +248,13 @@ def test_merge_keys_are_not_duplicates(tmp_path) -> None:
     path = tmp_path / "merge.yaml"
     path.write_text("base: &b {x: 1, y: 2}\nother:\n  <<: *b\n  y: 3\n")
     assert read_yaml(path)["other"] == {"x": 1, "y": 3}
+
+
+def test_threshold_without_crossing_says_who_wins() -> None:
+    from gocfdr_des.cli import _threshold_text
+
+    note = "local_motion is faster over 1000-1e+12 Hz"
+    assert _threshold_text({"B1_hz": float("inf"), "B1_note": note}, "B1") == (
+        f"B1: no crossing ({note})"
+    )
+    assert _threshold_text({"B2_hz": 24e6}, "B2") == "B2 = 24 MHz"
