@@ -1,6 +1,15 @@
 """One config pipeline: YAML -> overrides -> profile includes -> ScenarioSpec -> sweep points.
 
-Only ``yaml.safe_load`` is used, so YAML tags that construct Python objects are refused.
+Only the safe YAML loader is used, so YAML tags that construct Python objects are refused.
+
+Rules for reading a YAML file (issue 14, hostile input), each refused with one message:
+
+- at most :data:`MAX_FILE_BYTES` (1 MiB) per file; the file must be readable and UTF-8
+  (a UTF-8 byte-order mark is allowed; UTF-16 and other encodings are refused);
+- a key appears at most once in a mapping (PyYAML's silent last-wins is refused);
+- at most :data:`MAX_DEPTH` (64) levels of nesting;
+- at most :data:`MAX_NODES` (100,000) values once anchors and aliases are expanded, so an
+  alias bomb ("billion laughs") is refused before anything copies it.
 """
 
 from __future__ import annotations
@@ -15,8 +24,71 @@ from pydantic import ValidationError
 
 from gocfdr_des.errors import ScenarioError
 from gocfdr_des.scenario.errors import format_validation_error
+from gocfdr_des.scenario.limits import MAX_SWEEP_POINTS, check_point, check_total
 from gocfdr_des.scenario.schema import DeviceConfig, ScenarioSpec
 from gocfdr_des.scenario.sweep import expand_sweep
+
+#: largest YAML file read (bytes); shipped scenarios are under 20 kB
+MAX_FILE_BYTES = 1 << 20
+#: deepest nesting of mappings and lists in a YAML file
+MAX_DEPTH = 64
+#: most values in a YAML document with its aliases expanded
+MAX_NODES = 100_000
+
+
+_SafeLoader = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+_CACHE: dict[tuple[str, int, int], Any] = {}
+
+
+class _UniqueKeyLoader(_SafeLoader):  # type: ignore[misc,valid-type]
+    """The safe loader, refusing a key given twice in one mapping."""
+
+    def construct_mapping(self, node: yaml.MappingNode, deep: bool = False) -> dict[Any, Any]:
+        seen: dict[Any, int] = {}
+        for key_node, _ in node.value:  # before merge keys (<<) are flattened: they may repeat
+            if key_node.tag == "tag:yaml.org,2002:merge":
+                continue
+            key = self.construct_object(key_node, deep=deep)
+            try:
+                first = seen.get(key)
+            except TypeError:
+                continue  # an unhashable key: the base constructor reports it
+            if first is not None:
+                raise yaml.constructor.ConstructorError(
+                    None,
+                    None,
+                    f"duplicate key {str(key)[:40]!r} (first given at line {first})",
+                    key_node.start_mark,
+                )
+            seen[key] = key_node.start_mark.line + 1
+        return super().construct_mapping(node, deep=deep)
+
+
+def _check_size(data: Any, source: str) -> None:
+    """Refuse documents nested deeper than MAX_DEPTH or with more than MAX_NODES values
+    once aliases are expanded (counted with a memo, so without expanding them)."""
+    sizes: dict[int, int] = {}
+
+    def size(node: Any, depth: int) -> int:
+        if depth > MAX_DEPTH:
+            raise ScenarioError(f"YAML nested too deep (at most {MAX_DEPTH} levels)", source=source)
+        if not isinstance(node, dict | list):
+            return 1
+        known = sizes.get(id(node))
+        if known is not None:
+            return known
+        children = node.values() if isinstance(node, dict) else node
+        total = 1 + sum(size(child, depth + 1) for child in children)
+        if total > MAX_NODES:
+            raise ScenarioError(
+                f"YAML expands to more than {MAX_NODES:,} values (anchors and aliases "
+                "included); a scenario is far smaller",
+                source=source,
+            )
+        sizes[id(node)] = total
+        return total
+
+    size(data, 0)
 
 
 @dataclass(frozen=True)
@@ -51,14 +123,61 @@ class Scenario:
 
 
 def read_yaml(path: Path, *, what: str = "scenario") -> Any:
+    """The data of a YAML file, by the rules in the module docstring (a fresh copy each call;
+    the parse is cached per file, size and modification time, so sweep points that include
+    the same profile read it once)."""
     if not path.is_file():
         raise ScenarioError(f"{what} file not found", source=str(path))
-    text = path.read_text(encoding="utf-8")
     try:
-        return yaml.safe_load(text)
+        stat = path.stat()
+        key = (str(path.resolve()), stat.st_mtime_ns, stat.st_size)
+    except OSError:
+        key = None
+    if key is not None and key in _CACHE:
+        return copy.deepcopy(_CACHE[key])
+    data = _read_yaml(path, what=what)
+    if key is not None:
+        if len(_CACHE) > 64:
+            _CACHE.clear()
+        _CACHE[key] = copy.deepcopy(data)
+    return data
+
+
+def _read_yaml(path: Path, *, what: str) -> Any:
+    try:
+        with path.open("rb") as handle:
+            raw = handle.read(MAX_FILE_BYTES + 1)
+    except OSError as exc:
+        raise ScenarioError(
+            f"cannot read the {what} file ({exc.strerror or type(exc).__name__})",
+            source=str(path),
+        ) from None
+    if len(raw) > MAX_FILE_BYTES:
+        raise ScenarioError(
+            f"{what} file is larger than {MAX_FILE_BYTES >> 20} MiB", source=str(path)
+        )
+    if raw.startswith((b"\xff\xfe", b"\xfe\xff")):
+        raise ScenarioError(f"{what} file is UTF-16; save it as UTF-8", source=str(path))
+    try:
+        text = raw.decode("utf-8-sig")
+    except UnicodeDecodeError as exc:
+        raise ScenarioError(
+            f"{what} file is not UTF-8 text (byte {exc.start}); save it as UTF-8",
+            source=str(path),
+        ) from None
+    if "\x00" in text:
+        raise ScenarioError(f"{what} file is not text (it holds NUL bytes)", source=str(path))
+    try:
+        data = yaml.load(text, Loader=_UniqueKeyLoader)
+    except RecursionError:
+        raise ScenarioError(
+            f"YAML nested too deep (at most {MAX_DEPTH} levels)", source=str(path)
+        ) from None
     except yaml.constructor.ConstructorError as exc:
         mark = exc.problem_mark
         where = f" at line {mark.line + 1}" if mark else ""
+        if str(exc.problem).startswith("duplicate key"):
+            raise ScenarioError(f"{exc.problem}{where}", source=str(path)) from None
         raise ScenarioError(
             f"YAML tag not allowed{where}: {exc.problem} (only plain YAML data is accepted)",
             source=str(path),
@@ -66,8 +185,14 @@ def read_yaml(path: Path, *, what: str = "scenario") -> Any:
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
-        problem = getattr(exc, "problem", None) or str(exc)
+        problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
+        if "nesting depth" in str(problem):  # the C parser's own limit
+            raise ScenarioError(
+                f"YAML nested too deep{where} (at most {MAX_DEPTH} levels)", source=str(path)
+            ) from None
         raise ScenarioError(f"YAML syntax error{where}: {problem}", source=str(path)) from None
+    _check_size(data, str(path))
+    return data
 
 
 def set_dotted(data: dict[str, Any], key: str, value: Any, *, path: str) -> None:
@@ -84,6 +209,17 @@ def set_dotted(data: dict[str, Any], key: str, value: Any, *, path: str) -> None
             raise ScenarioError(f"{part!r} in {key!r} is not a mapping", path=path)
         node = child
     node[parts[-1]] = value
+
+
+def _copy_path(data: dict[str, Any], key: str) -> None:
+    """Shallow-copy the mappings along ``a.b.c`` so that setting it leaves the source intact."""
+    node = data
+    for part in key.split(".")[:-1]:
+        child = node.get(part)
+        if not isinstance(child, dict):
+            return
+        node[part] = child = dict(child)
+        node = child
 
 
 def parse_override(text: str) -> tuple[str, Any]:
@@ -227,8 +363,13 @@ def _with_base(raw: Any, path: Path, depth: int = 0) -> dict[str, Any]:
     return _deep_merge(base, {k: v for k, v in raw.items() if k != "base"})
 
 
-def load_scenario(path: str | Path, overrides: list[str] | None = None) -> Scenario:
-    """Load, override, validate and expand a scenario file (the only way into the engine)."""
+def load_scenario(
+    path: str | Path, overrides: list[str] | None = None, *, limits: bool = True
+) -> Scenario:
+    """Load, override, validate and expand a scenario file (the only way into the engine).
+
+    With ``limits`` (the default) the sweep size and each point's estimated work and memory
+    are checked against :mod:`gocfdr_des.scenario.limits`."""
     path = Path(path)
     raw = _with_base(read_yaml(path), path)
     for text in overrides or []:
@@ -247,13 +388,28 @@ def load_scenario(path: str | Path, overrides: list[str] | None = None) -> Scena
     spec = validate_spec(raw, base_dir=base_dir, source=str(path))
     base = {k: v for k, v in raw.items() if k != "sweep"}
     points = []
-    for index, point_overrides in enumerate(expand_sweep(spec.sweep, source=str(path))):
-        data = copy.deepcopy(base)
+    max_points = MAX_SWEEP_POINTS if limits else None
+    expanded = expand_sweep(spec.sweep, source=str(path), max_points=max_points)
+    for index, point_overrides in enumerate(expanded):
+        data = dict(base)  # validate_spec copies deeply; copy here only what is overridden
         for key, value in point_overrides.items():
+            _copy_path(data, key)
             set_dotted(data, key, value, path=f"sweep.{key}")
         label = ", ".join(f"{k}={v}" for k, v in point_overrides.items())
         point_spec = validate_spec(
             data, base_dir=base_dir, source=str(path), prefix=f"sweep point {index} ({label})"
         )
         points.append(Point(index, point_overrides, point_spec))
+    if limits:
+        estimates = []
+        for point in points:
+            label = ", ".join(f"{k}={v}" for k, v in point.overrides.items())
+            try:
+                estimates.append(check_point(point.spec, label=label and f"sweep point {label}"))
+            except ScenarioError as exc:
+                raise ScenarioError(str(exc), source=str(path)) from None
+        try:
+            check_total(estimates)
+        except ScenarioError as exc:
+            raise ScenarioError(str(exc), source=str(path)) from None
     return Scenario(spec, tuple(points), str(path), base_dir, raw)
