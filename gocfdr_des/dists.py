@@ -40,6 +40,8 @@ from typing import TypeAlias
 import numpy as np
 from scipy import special, stats
 
+from gocfdr_des.errors import excerpt
+
 __all__ = ["Distribution", "Empirical", "Fixed", "LogNormal", "TruncatedNormal"]
 
 
@@ -304,12 +306,12 @@ class Empirical:
                 value = float(text)
             except ValueError:
                 raise ValueError(
-                    f"{name}: line {line_no}: {text!r} is not a number (expected one number "
+                    f"{name}: line {line_no}: {excerpt(text)} is not a number (expected one number "
                     "per line, optionally after a 'seconds' or 'ms' header)"
                 ) from None
             if not math.isfinite(value) or value < 0:
                 raise ValueError(
-                    f"{name}: line {line_no}: {text!r} must be a finite number >= 0 (a cost)"
+                    f"{name}: line {line_no}: {excerpt(text)} must be a finite number >= 0 (a cost)"
                 )
             values.append(value * scale_s_per_unit)
         if not values:

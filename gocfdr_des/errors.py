@@ -19,3 +19,25 @@ class ScenarioError(ValueError):
         if path:
             where += f"{path}: "
         super().__init__(where + message)
+
+
+EXCERPT_CHARS = 40
+
+
+def excerpt(value: object, limit: int = EXCERPT_CHARS) -> str:
+    """A short, printable, quoted excerpt of ``value`` for an error message.
+
+    Messages about a file never echo the file: they quote at most ``limit`` characters of
+    the offending value, with non-printable characters escaped (``\\n``, ``\\x00``) and
+    ``...`` plus the full length when it was cut.
+    """
+    text = value if isinstance(value, str) else repr(value)
+    shown = "".join(
+        ch if ch.isprintable() and ch != "'" else ch.encode("unicode_escape").decode("ascii")
+        for ch in text[:limit]
+    ).replace("'", "\\'")[:limit]
+    if isinstance(value, str):
+        shown = f"'{shown}'"
+    if len(text) > limit:
+        return f"{shown}... ({len(text)} characters)"
+    return shown

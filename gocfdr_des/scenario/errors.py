@@ -13,6 +13,11 @@ from typing import Any
 
 from pydantic import BaseModel, ValidationError
 
+from gocfdr_des.errors import excerpt
+
+MAX_PROBLEMS = 10  # lines of one message; a file that is not a scenario gives many
+MAX_UNKNOWN_KEYS = 3  # more unknown keys at one place are counted, not listed
+
 
 def _unwrap(annotation: Any) -> list[Any]:
     """Candidate types inside Optional/Union/Annotated."""
@@ -61,12 +66,36 @@ def dotted(loc: tuple[str | int, ...]) -> str:
     return out
 
 
+def _safe_part(part: str | int) -> str | int:
+    """A path part as a message may show it: keys read from a file are quoted by excerpt."""
+    if isinstance(part, int) or (len(part) <= 40 and part.isprintable() and part.isascii()):
+        return part
+    return excerpt(part)
+
+
 def format_validation_error(
     error: ValidationError, root: type[BaseModel], *, prefix: str = ""
 ) -> str:
     lines = []
-    for item in error.errors():
-        loc = tuple(p for p in item["loc"] if not (isinstance(p, str) and "[" in p))
+    problems = error.errors()
+    unknown: dict[tuple[str | int, ...], int] = {}
+    for item in problems:
+        if item["type"] == "extra_forbidden":
+            unknown[tuple(item["loc"][:-1])] = unknown.get(tuple(item["loc"][:-1]), 0) + 1
+    many = {parent for parent, count in unknown.items() if count > MAX_UNKNOWN_KEYS}
+    problems = [
+        item
+        for item in problems
+        if not (item["type"] == "extra_forbidden" and tuple(item["loc"][:-1]) in many)
+    ]
+    for parent in many:  # a file that is not this kind of file: say so, do not list it
+        where = dotted(tuple(_safe_part(p) for p in parent)) or prefix or "<top level>"
+        lines.append(
+            f"{where}: {unknown[parent]} unknown keys; this does not look like the expected "
+            f"file (allowed: {', '.join(allowed_keys(root, parent))})"
+        )
+    for item in problems[:MAX_PROBLEMS]:
+        loc = tuple(_safe_part(p) for p in item["loc"] if not (isinstance(p, str) and "[" in p))
         path = dotted(loc)
         if prefix:
             path = f"{prefix}.{path}" if path else prefix
@@ -78,9 +107,13 @@ def format_validation_error(
             continue
         message = item["msg"].removeprefix("Value error, ")
         value = item.get("input")
-        shown = "" if isinstance(value, dict | list) or value is None else f" (got {value!r})"
+        shown = (
+            "" if isinstance(value, dict | list) or value is None else f" (got {excerpt(value)})"
+        )
         if item["type"] == "missing":
             shown = ""
             message = "required key is missing"
         lines.append(f"{path or '<top level>'}: {message}{shown}")
+    if len(problems) > MAX_PROBLEMS:
+        lines.append(f"... and {len(problems) - MAX_PROBLEMS} more problem(s)")
     return "\n".join(lines)

@@ -173,6 +173,14 @@ def _resolve_fdr_tasks(data: dict[str, Any], base_dir: Path) -> dict[str, Any]:
     return data
 
 
+def _anchor_tokenizer(data: dict[str, Any], base_dir: Path) -> dict[str, Any]:
+    """``fdr.tokens.tokenizer`` is relative to the scenario file, not the working directory."""
+    tokens = (data.get("fdr") or {}).get("tokens") if isinstance(data.get("fdr"), dict) else None
+    if isinstance(tokens, dict) and isinstance(tokens.get("tokenizer"), str):
+        tokens["tokenizer"] = str(base_dir / Path(tokens["tokenizer"]).expanduser())
+    return data
+
+
 def _anchor_tasks(tasks: dict[str, Any], base_dir: Path) -> dict[str, Any]:
     for task in tasks.values():
         if isinstance(task, dict) and isinstance(task.get("recovery_execution"), dict):
@@ -184,6 +192,7 @@ def validate_spec(data: Any, *, base_dir: Path, source: str, prefix: str = "") -
     if not isinstance(data, dict):
         raise ScenarioError("the scenario must be a YAML mapping at the top level", source=source)
     data = _resolve_fdr_tasks(_resolve_profiles(copy.deepcopy(data), base_dir), base_dir)
+    data = _anchor_tokenizer(data, base_dir)
     try:
         return ScenarioSpec.model_validate(data)
     except ValidationError as exc:
