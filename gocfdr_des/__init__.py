@@ -20,12 +20,40 @@ def load_scenario(path: Any, overrides: list[str] | None = None) -> Scenario:
     return _load(path, overrides)
 
 
-def run(scenario: Any, out_dir: Any = None, **kwargs: Any) -> RunResult:
-    """Run a scenario (a path or a loaded :class:`Scenario`); see
-    :func:`gocfdr_des.studies.run.run`."""
+def run(
+    scenario: Any,
+    out_dir: Any = None,
+    *,
+    overrides: list[str] | None = None,
+    progress: bool = True,
+    executor: str = "processes",
+    workers: int | None = None,
+    dask_address: str | None = None,
+    resume: bool = False,
+    force: bool = False,
+) -> RunResult:
+    """Run a scenario (a path or a loaded :class:`Scenario`) into ``out_dir``.
+
+    ``overrides``: ``key=value`` texts applied to a scenario given by path; ``executor``:
+    ``"serial"``, ``"processes"`` (a local pool of ``workers``, default one per core) or
+    ``"dask"`` (``dask_address``); ``resume`` keeps the finished points of an earlier run
+    of the same configuration in ``out_dir``; ``force`` writes into a non-empty folder that
+    holds no run of this configuration. Safe to call from a plain script (no
+    ``if __name__ == "__main__"`` guard needed). See :func:`gocfdr_des.studies.run.run`.
+    """
     from gocfdr_des.studies.run import run as _run
 
-    return _run(scenario, out_dir, **kwargs)
+    return _run(
+        scenario,
+        out_dir,
+        overrides=overrides,
+        progress=progress,
+        executor=executor,
+        workers=workers,
+        dask_address=dask_address,
+        resume=resume,
+        force=force,
+    )
 
 
 __all__ = ["__version__", "load_scenario", "run"]

@@ -6,13 +6,15 @@ Exit status: 0 ok, 2 bad input (one message, no traceback), 1 internal error.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
+import signal
 import sys
 from collections.abc import Sequence
 from pathlib import Path
 
 from gocfdr_des import __version__
-from gocfdr_des.errors import ScenarioError
+from gocfdr_des.errors import RunInterrupted, ScenarioError
 
 EXIT_OK, EXIT_INTERNAL, EXIT_BAD_INPUT = 0, 1, 2
 
@@ -38,6 +40,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
         workers=args.workers,
         dask_address=args.dask,
         resume=args.resume,
+        force=args.force,
     )
     if not hasattr(result, "thresholds"):  # an FDR run
         if not args.quiet:
@@ -175,7 +178,14 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument(
         "--resume",
         action="store_true",
-        help="keep the finished points already in --out and run only the rest",
+        help="keep the finished points already in --out (a run of the same configuration) "
+        "and run only the rest",
+    )
+    p.add_argument(
+        "--force",
+        action="store_true",
+        help="write into a non-empty --out that holds no run of this configuration "
+        "(files the tool did not write are never deleted)",
     )
     overrides(p)
     p.set_defaults(func=_cmd_run)
@@ -219,8 +229,33 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+class _Terminated(KeyboardInterrupt):
+    """SIGTERM, handled like Ctrl-C (SIGINT): workers stopped, finished points kept."""
+
+
+def _on_sigterm(signum: int, frame: object) -> None:
+    raise _Terminated
+
+
+def _interrupted_message(exc: KeyboardInterrupt) -> str:
+    what = (
+        "terminated"
+        if isinstance(exc, _Terminated) or isinstance(exc.__context__, _Terminated)
+        else "interrupted"
+    )
+    if isinstance(exc, RunInterrupted) and exc.out is not None:
+        return (
+            f"gocfdr: {what}: {exc.saved} of {exc.total} point(s) are saved in {exc.out}; "
+            "run the same command with --resume to continue"
+        )
+    return f"gocfdr: {what}"
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
+    previous = None
+    with contextlib.suppress(ValueError):  # only the main thread may set handlers
+        previous = signal.signal(signal.SIGTERM, _on_sigterm)
     try:
         return args.func(args)
     except ScenarioError as exc:
@@ -231,9 +266,13 @@ def main(argv: Sequence[str] | None = None) -> int:
             print(f"gocfdr: error: {exc}", file=sys.stderr)
             return EXIT_BAD_INPUT
         raise
-    except KeyboardInterrupt:
-        print("gocfdr: interrupted", file=sys.stderr)
-        return 130
+    except KeyboardInterrupt as exc:
+        print(_interrupted_message(exc), file=sys.stderr)
+        terminated = isinstance(exc, _Terminated) or isinstance(exc.__context__, _Terminated)
+        return 128 + (signal.SIGTERM if terminated else signal.SIGINT)
+    finally:
+        if previous is not None:
+            signal.signal(signal.SIGTERM, previous)
 
 
 if __name__ == "__main__":

@@ -21,6 +21,14 @@ class ScenarioError(ValueError):
         super().__init__(where + message)
 
 
+class RunInterrupted(KeyboardInterrupt):
+    """A run stopped by SIGINT or SIGTERM; ``saved`` of ``total`` points are in ``out``."""
+
+    def __init__(self, saved: int, total: int, out: str | None):
+        self.saved, self.total, self.out = saved, total, out
+        super().__init__(f"{saved} of {total} point(s) saved")
+
+
 EXCERPT_CHARS = 40
 
 

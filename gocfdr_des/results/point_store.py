@@ -9,11 +9,18 @@ Every file is written to a temporary name in the same folder, flushed to disk, a
 renamed over its final name with :func:`os.replace`, so a final name always holds a complete
 file. Temporary files left behind by a killed process end in ``.tmp`` and are never listed.
 Nothing here knows what a point means: keys are opaque names chosen by the caller.
+
+Each point file carries its identity in the Parquet schema metadata (``gocfdr_point``: the
+point key, the config hash of the run that wrote it and a SHA-256 checksum of its rows), and
+:meth:`PointStore.read` checks all three: a truncated, empty, damaged or foreign point file
+raises :class:`BadPointFile`, and a resumed sweep recomputes that point. Files get the mode
+of a plain ``open()`` under the user's umask (``mkstemp`` alone would leave them 0600).
 """
 
 from __future__ import annotations
 
 import contextlib
+import hashlib
 import json
 import os
 import re
@@ -23,6 +30,8 @@ from pathlib import Path
 from typing import IO, Any
 
 import pandas as pd
+import pyarrow as pa
+import pyarrow.parquet as pq
 
 from gocfdr_des.errors import ScenarioError
 from gocfdr_des.results.files import MANIFEST_JSON, POINTS_DIR
@@ -31,6 +40,37 @@ POINT_SUFFIX = ".parquet"
 TEMP_SUFFIX = ".tmp"
 MAX_KEY_LENGTH = 200
 _KEY_RE = re.compile(r"[A-Za-z0-9_.-]+")
+IDENTITY_KEY = b"gocfdr_point"
+
+
+class BadPointFile(ValueError):
+    """A point file that cannot be used: unreadable, without identity, foreign or damaged."""
+
+
+def _read_umask() -> int:
+    mask = os.umask(0o022)  # the only way to read it; restored at once, at import time
+    os.umask(mask)
+    return mask
+
+
+_UMASK = _read_umask()  # read once: os.umask is process-wide, so never toggle it in threads
+
+
+def file_mode() -> int:
+    """The mode a new file gets from ``open()`` under the user's umask."""
+    return 0o666 & ~_UMASK
+
+
+def frame_checksum(frame: pd.DataFrame) -> str:
+    """SHA-256 of a frame's columns, dtypes and values (as read back from Parquet)."""
+    digest = hashlib.sha256()
+    digest.update(json.dumps([[str(c), str(t)] for c, t in frame.dtypes.items()]).encode())
+    try:
+        rows = pd.util.hash_pandas_object(frame, index=True).to_numpy()
+        digest.update(rows.tobytes())
+    except TypeError:  # unhashable cells (lists): their text is exact enough
+        digest.update(frame.to_csv().encode("utf-8"))
+    return digest.hexdigest()
 
 
 def validate_key(key: str) -> str:
@@ -76,6 +116,8 @@ def atomic_write(path: Path, write: Callable[[IO[bytes]], None]) -> Path:
     fd, tmp_name = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=TEMP_SUFFIX)
     tmp = Path(tmp_name)
     try:
+        with contextlib.suppress(OSError):
+            os.fchmod(fd, file_mode())
         with os.fdopen(fd, "wb") as handle:
             write(handle)
             handle.flush()
@@ -91,8 +133,9 @@ def atomic_write(path: Path, write: Callable[[IO[bytes]], None]) -> Path:
 class PointStore:
     """One Parquet file per finished sweep point, plus a JSON manifest, under ``directory``."""
 
-    def __init__(self, directory: str | Path):
+    def __init__(self, directory: str | Path, config_hash: str | None = None):
         self.directory = Path(directory)
+        self.config_hash = config_hash  # checked against each point file when given
         self.points_dir = self.directory / POINTS_DIR
         self.manifest_path = self.directory / MANIFEST_JSON
 
@@ -104,20 +147,60 @@ class PointStore:
         return self.points_dir / f"{validate_key(key)}{POINT_SUFFIX}"
 
     def write(self, key: str, frame: pd.DataFrame) -> Path:
-        """Store ``frame`` as point ``key`` atomically, replacing any earlier version."""
+        """Store ``frame`` as point ``key`` atomically, replacing any earlier version; the
+        file records the key, the store's config hash and the rows' checksum."""
         path = self.path(key)
-        return atomic_write(path, lambda handle: frame.to_parquet(handle))
+        table = pa.Table.from_pandas(frame)
+        buffer = pa.BufferOutputStream()
+        pq.write_table(table, buffer)
+        back = pq.read_table(pa.BufferReader(buffer.getvalue())).to_pandas()
+        identity = {"key": key, "config_hash": self.config_hash, "sha256": frame_checksum(back)}
+        metadata = {**(table.schema.metadata or {}), IDENTITY_KEY: json.dumps(identity).encode()}
+        table = table.replace_schema_metadata(metadata)
+        return atomic_write(path, lambda handle: pq.write_table(table, handle))
 
     def has(self, key: str) -> bool:
         """Whether point ``key`` is finished (its final file exists)."""
         return self.path(key).is_file()
 
+    def identity(self, path: Path) -> dict[str, Any] | None:
+        """The identity a point file records, or ``None`` (not a point file of this tool)."""
+        try:
+            metadata = pq.read_schema(path).metadata or {}
+            identity = json.loads(metadata[IDENTITY_KEY])
+        except (OSError, ValueError, KeyError, pa.ArrowException):
+            return None
+        return identity if isinstance(identity, dict) else None
+
     def read(self, key: str) -> pd.DataFrame:
-        """Read point ``key``; :class:`KeyError` if it is not in the store."""
+        """Read point ``key``; :class:`KeyError` if it is not in the store, and
+        :class:`BadPointFile` if the file is unreadable, foreign or damaged."""
         path = self.path(key)
         if not path.is_file():
             raise KeyError(f"point {key!r} is not in {self.points_dir}")
-        return pd.read_parquet(path)
+        try:
+            table = pq.read_table(path)
+        except (OSError, pa.ArrowException) as exc:
+            raise BadPointFile(f"{path}: not a readable Parquet file ({exc})") from None
+        try:
+            identity = json.loads((table.schema.metadata or {})[IDENTITY_KEY])
+        except (KeyError, ValueError):
+            raise BadPointFile(f"{path}: records no point identity") from None
+        if not isinstance(identity, dict) or identity.get("key") != key:
+            raise BadPointFile(
+                f"{path}: holds point {identity.get('key')!r}, not {key!r}"
+                if isinstance(identity, dict)
+                else f"{path}: records no point identity"
+            )
+        if self.config_hash is not None and identity.get("config_hash") != self.config_hash:
+            raise BadPointFile(
+                f"{path}: written by a run of another configuration "
+                f"({identity.get('config_hash')!r}, this run {self.config_hash!r})"
+            )
+        frame = table.to_pandas()
+        if frame_checksum(frame) != identity.get("sha256"):
+            raise BadPointFile(f"{path}: checksum mismatch (the file was changed or damaged)")
+        return frame
 
     def keys(self) -> list[str]:
         """Keys of all finished points, sorted; temporary files are ignored."""
@@ -187,18 +270,3 @@ class PointStore:
                 path="config_hash",
                 source=str(self.directory),
             )
-
-
-def prepare_point_store(out_dir, manifest: dict, resume: bool) -> PointStore | None:
-    """The run directory's point store: checked against ``manifest`` when resuming,
-    emptied otherwise; ``None`` without an output directory."""
-    if out_dir is None:
-        return None
-    point_store = PointStore(out_dir)
-    if resume:
-        point_store.check_compatible(manifest["config_hash"])
-    else:
-        for stale in point_store.keys():  # noqa: SIM118 (a store, not a dict)
-            point_store.path(stale).unlink()
-    point_store.write_manifest(manifest)
-    return point_store

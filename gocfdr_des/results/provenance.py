@@ -53,6 +53,7 @@ def manifest(scenario: Scenario, kind: str, executor: str, workers: int | None) 
         "seed": scenario.spec.seed,
         "points": len(scenario.points),
         "swept_keys": scenario.swept_keys,
+        "overrides": list(getattr(scenario, "overrides", ())),
         "config_hash": config_hash(scenario),
         "package_version": __version__,
         "git_commit": git_commit(),

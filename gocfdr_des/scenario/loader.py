@@ -37,6 +37,7 @@ class Scenario:
     source: str
     base_dir: Path
     raw: dict[str, Any] = field(repr=False)
+    overrides: tuple[str, ...] = ()  # the ``--set`` texts applied, in order
 
     @property
     def name(self) -> str:
@@ -265,4 +266,4 @@ def load_scenario(path: str | Path, overrides: list[str] | None = None) -> Scena
             data, base_dir=base_dir, source=str(path), prefix=f"sweep point {index} ({label})"
         )
         points.append(Point(index, point_overrides, point_spec))
-    return Scenario(spec, tuple(points), str(path), base_dir, raw)
+    return Scenario(spec, tuple(points), str(path), base_dir, raw, tuple(overrides or ()))

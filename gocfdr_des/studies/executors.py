@@ -8,9 +8,13 @@ sweep resumes where it stopped, and results come back in task order whatever the
 
 from __future__ import annotations
 
+import contextlib
 import difflib
 import multiprocessing
 import os
+import sys
+import threading
+import time
 from collections.abc import Callable, Iterable, Iterator, Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from contextlib import closing
@@ -21,7 +25,7 @@ import pandas as pd
 from tqdm import tqdm
 
 from gocfdr_des.errors import ScenarioError
-from gocfdr_des.results.point_store import PointStore, validate_key
+from gocfdr_des.results.point_store import BadPointFile, PointStore, validate_key
 
 if TYPE_CHECKING:
     from types import ModuleType
@@ -119,6 +123,72 @@ def _mp_context() -> multiprocessing.context.BaseContext:
     return multiprocessing.get_context("spawn")
 
 
+PARENT_CHECK_S = 1.0  # how often a worker without prctl checks that its parent lives
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except OSError:  # exists, owned by someone else (cannot happen for our parent)
+        return True
+    return True
+
+
+def _exit_when_parent_dies(run_pid: int) -> None:
+    """Worker initializer: end this worker when the process that started the run dies.
+
+    A forkserver worker's parent is the fork server, which exits when the run's process
+    dies. On Linux the kernel then sends this worker SIGKILL (``PR_SET_PDEATHSIG``); as a
+    backstop, and on other systems, a daemon thread checks every ``PARENT_CHECK_S`` that
+    the run's process and this worker's parent are still there. Either way a killed run
+    (SIGKILL, SIGTERM) leaves no worker behind.
+    """
+    parent = os.getppid()
+    if sys.platform.startswith("linux"):
+        with contextlib.suppress(Exception):
+            import ctypes
+            import signal
+
+            libc = ctypes.CDLL(None, use_errno=True)
+            libc.prctl(1, signal.SIGKILL, 0, 0, 0)  # PR_SET_PDEATHSIG = 1
+
+    def orphaned() -> bool:
+        return os.getppid() != parent or not _alive(run_pid)
+
+    def watch() -> None:
+        while not orphaned():
+            time.sleep(PARENT_CHECK_S)
+        os._exit(1)
+
+    threading.Thread(target=watch, name="gocfdr-parent-watch", daemon=True).start()
+    if orphaned():  # the parent died before prctl took effect
+        os._exit(1)
+
+
+@contextlib.contextmanager
+def _main_script_hidden() -> Iterator[None]:
+    """Start workers without re-running the user's script.
+
+    forkserver and spawn workers re-import ``__main__`` from its file; a script that calls
+    :func:`gocfdr_des.run` without an ``if __name__ == "__main__"`` guard would then run
+    again in every worker and break the pool. The point functions live in this package,
+    so the workers never need ``__main__``: hide its file while the workers start.
+    """
+    main = sys.modules.get("__main__")
+    spec = getattr(main, "__spec__", None)
+    path = getattr(main, "__file__", None)
+    if main is None or spec is not None or path is None:
+        yield
+        return
+    del main.__file__
+    try:
+        yield
+    finally:
+        main.__file__ = path
+
+
 def _run_serial(pending: Sequence[tuple[int, Task]], fn: PointFn) -> Completed:
     for position, task in pending:
         yield position, fn(task.payload)
@@ -128,19 +198,39 @@ def _run_processes(
     pending: Sequence[tuple[int, Task]], fn: PointFn, workers: int | None
 ) -> Completed:
     max_workers = min(workers or default_workers(), len(pending))
-    pool = ProcessPoolExecutor(max_workers=max_workers, mp_context=_mp_context())
+    pool = ProcessPoolExecutor(
+        max_workers=max_workers,
+        mp_context=_mp_context(),
+        initializer=_exit_when_parent_dies,
+        initargs=(os.getpid(),),
+    )
     try:
-        futures: dict[Future[pd.DataFrame], int] = {
-            pool.submit(fn, task.payload): position for position, task in pending
-        }
+        with _main_script_hidden():
+            futures: dict[Future[pd.DataFrame], int] = {
+                pool.submit(fn, task.payload): position for position, task in pending
+            }
         not_done = set(futures)
         while not_done:
             done, not_done = wait(not_done, return_when=FIRST_COMPLETED)
             for future in done:
                 yield futures[future], future.result()
+    except BaseException:
+        # An interrupt or an error: stop the workers now, do not wait for running points.
+        _terminate_workers(pool)
+        raise
     finally:
         # Reached on success, on an error from fn or the store, and on generator close.
         pool.shutdown(wait=True, cancel_futures=True)
+
+
+def _terminate_workers(pool: ProcessPoolExecutor) -> None:
+    processes = list((getattr(pool, "_processes", None) or {}).values())
+    for process in processes:
+        with contextlib.suppress(Exception):
+            process.terminate()
+    for process in processes:
+        with contextlib.suppress(Exception):
+            process.join(timeout=5)
 
 
 def _run_dask(
@@ -205,9 +295,12 @@ def run_tasks(
     pending: list[tuple[int, Task]] = []
     for position, task in enumerate(task_list):
         if resume and store is not None and store.has(task.key):
-            results[position] = store.read(task.key)
-        else:
-            pending.append((position, task))
+            try:
+                results[position] = store.read(task.key)
+                continue
+            except BadPointFile as exc:
+                print(f"gocfdr: warning: {exc}; recomputing this point", file=sys.stderr)
+        pending.append((position, task))
 
     bar = tqdm(
         total=len(task_list),

@@ -77,11 +77,18 @@ def test_store_ignores_temp_files_and_failed_writes_leave_nothing(
     (store.points_dir / "notes.txt").write_text("not a point")
     assert store.keys() == ["a"]
 
-    def broken(self: pd.DataFrame, handle: object, **kwargs: object) -> None:
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+
+    real_write = pq.write_table
+
+    def broken(table: object, handle: object, **kwargs: object) -> None:
+        if isinstance(handle, pa.BufferOutputStream):  # the in-memory checksum pass
+            return real_write(table, handle, **kwargs)
         handle.write(b"PAR1 half a file")  # type: ignore[attr-defined]
         raise OSError("disk full")
 
-    monkeypatch.setattr(pd.DataFrame, "to_parquet", broken)
+    monkeypatch.setattr(pq, "write_table", broken)
     with pytest.raises(OSError, match="disk full"):
         store.write("c", pd.DataFrame({"x": [1]}))
     assert not store.has("c")
