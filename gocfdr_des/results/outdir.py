@@ -45,10 +45,14 @@ def _snapshot(root: Path) -> dict[str, tuple[int, int]]:
     return found
 
 
-def _check_path(out_dir: str | Path) -> Path:
+def _check_path(out_dir: str | Path, resume: bool) -> Path:
     if str(out_dir).strip() == "":
         raise ScenarioError("must name a folder, not an empty string", path="--out")
     out = Path(out_dir)
+    if resume and not out.is_dir():
+        raise ScenarioError(
+            f"--resume continues an earlier run, and {str(out)!r} does not exist", path="--out"
+        )
     if out.exists() and not out.is_dir():
         what = "a file" if out.is_file() else "not a regular folder (a device or socket)"
         raise ScenarioError(f"{str(out)!r} is {what}; give a folder", path="--out")
@@ -66,7 +70,7 @@ class OutputFolder:
     """Open with :meth:`open` (checks, lock, stale points), close with :meth:`close`."""
 
     def __init__(self, out_dir: str | Path, manifest: dict[str, Any], *, resume: bool, force: bool):
-        self.out = _check_path(out_dir)
+        self.out = _check_path(out_dir, resume)
         self.manifest = manifest
         self.resume = resume
         self.force = force

@@ -69,3 +69,27 @@ def finish(manifest: dict[str, Any], executor: str) -> None:
     """Record in ``manifest`` when the run finished and the executor that ran it."""
     manifest["finished_utc"] = utc_now()
     manifest["executor"] = executor
+
+
+def overrides_note(manifest: dict[str, Any]) -> str:
+    """A report paragraph listing the run's ``--set`` overrides ('' without any)."""
+    overrides = manifest.get("overrides") or []
+    if not overrides:
+        return ""
+    shown = ", ".join(f"`{text}`" for text in overrides)
+    return (
+        f"Overrides (`--set`): {shown}. The description above is the scenario file's text; "
+        "the tables use the overridden values.\n"
+    )
+
+
+def paper_warning(manifest: dict[str, Any]) -> str:
+    """A warning for a comparison with the paper when the run changed the scenario."""
+    overrides = manifest.get("overrides") or []
+    if not overrides:
+        return ""
+    return (
+        "**Warning:** this run is no longer the paper's scenario (it overrides "
+        f"{', '.join(f'`{t}`' for t in overrides)}); the published values are for the "
+        "unchanged scenario, so differences from them are expected.\n"
+    )

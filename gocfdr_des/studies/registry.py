@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from gocfdr_des.errors import ScenarioError
 from gocfdr_des.results import files
 from gocfdr_des.results.store import RunStore
 from gocfdr_des.scenario.schema import ScenarioSpec
@@ -45,4 +46,7 @@ def kind_of_run(out_dir: Path) -> StudyKind:
 def write_report(out_dir: str | Path) -> Path:
     """Rebuild the report of a run directory from its files, by the kind it records."""
     out = Path(out_dir)
+    if not out.is_dir():
+        what = "is not a folder" if out.exists() else "does not exist"
+        raise ScenarioError(f"{what}: give the --out folder of a finished run", source=str(out))
     return kind_of_run(out).report(out)

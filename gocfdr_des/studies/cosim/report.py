@@ -13,6 +13,7 @@ import pandas as pd
 
 from gocfdr_des.errors import ScenarioError
 from gocfdr_des.results import files, store
+from gocfdr_des.results.provenance import overrides_note, paper_warning
 
 
 def _f(value: object, digits: int = 2) -> str:
@@ -112,6 +113,7 @@ def write_cosim_reports(out_dir: str | Path) -> Path:
         "recovery motion runs in physics. FDR time is simulation time from the fault to the "
         "end of the recovery motion; success is the task's success check after the plan "
         "(and no robot-human contact).\n",
+        overrides_note(manifest),
         "## Success and FDR time\n",
         summary_markdown(summary),
         f"![success]({files.COSIM_PNG})\n",
@@ -127,6 +129,7 @@ def write_cosim_reports(out_dir: str | Path) -> Path:
             "## Success rate against the paper's statements\n",
             "Difference of GoC's success rate from the baseline's, in percentage "
             "points, per task; the paper column quotes Sec. V-B/V-C.\n",
+            paper_warning(manifest),
             comparison,
         ]
     failures = episodes[~episodes["success"].astype(bool)]

@@ -10,6 +10,7 @@ import pandas as pd
 
 from gocfdr_des.errors import ScenarioError
 from gocfdr_des.results import files, store
+from gocfdr_des.results.provenance import overrides_note, paper_warning
 from gocfdr_des.studies.fdr.figures import gantt, row_label, stacked_breakdown
 from gocfdr_des.vocabulary import FDR_CATEGORIES
 
@@ -197,6 +198,7 @@ def write_fdr_reports(out_dir: str | Path) -> Path:
         f"{manifest['seed']}, {int(summary['runs'].max())} run(s) per point. FDR time runs from "
         "the fault to the end of the recovery motion (Sec. III-E); every number below is "
         "computed by the simulator from the scenario's inputs.\n",
+        overrides_note(manifest),
         "## FDR time breakdown (mean seconds per category)\n",
         "Categories add up to the FDR time of each run: detection = fault to verdict (frame "
         "wait, extraction, check uploads and checks), transmission = representation uplink "
@@ -215,6 +217,7 @@ def write_fdr_reports(out_dir: str | Path) -> Path:
             "Relative change of the mean (negative = faster), pooled over the matching points "
             'or, for "up to" figures, the largest reduction over tasks and baselines; the '
             "interval is a bootstrap over runs. The paper column is the published figure.\n",
+            paper_warning(manifest),
             comparison_markdown(comparison),
             _differences(summary),
         ]

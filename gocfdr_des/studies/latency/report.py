@@ -17,6 +17,7 @@ from gocfdr_des.reporting.tables import (
     markdown_table,
 )
 from gocfdr_des.results import files, store
+from gocfdr_des.results.provenance import overrides_note, paper_warning
 from gocfdr_des.studies.latency.figures import (
     deadline_miss_vs_bandwidth,
     latency_cdf,
@@ -154,7 +155,13 @@ def _frames_table(breakdown: pd.DataFrame) -> str:
     return markdown_table(header, rows)
 
 
-def _ci(low: float, high: float) -> str:
+ONE_REPLICATION = " [n/a, one replication]"
+
+
+def _ci(low: float, high: float, n: int = 2) -> str:
+    """`` [low, high]``; with fewer than two observations an interval says nothing."""
+    if n < 2:
+        return ONE_REPLICATION
     if not (math.isfinite(low) and math.isfinite(high)):
         return ""
     return f" [{low:.4g}, {high:.4g}]"
@@ -164,16 +171,17 @@ def _statistics_table(summary: pd.DataFrame) -> str:
     ends = summary[summary["stage"] == END_TO_END_STAGE]
     rows = []
     for r in ends.to_dict("records"):
-        p95 = f"{r['p95_ms']:.4g}{_ci(r['p95_ci_low_ms'], r['p95_ci_high_ms'])}"
+        n, reps = int(r["samples"]), int(r["replications"])
+        p95 = f"{r['p95_ms']:.4g}{_ci(r['p95_ci_low_ms'], r['p95_ci_high_ms'], n)}"
         miss = f"{r['deadline_miss_p']:.3f}"
-        miss += _ci(r["deadline_miss_ci_low"], r["deadline_miss_ci_high"])
+        miss += _ci(r["deadline_miss_ci_low"], r["deadline_miss_ci_high"], n)
         rows.append(
             [
                 format_hz(r["bandwidth_hz"]),
                 r["scheme"],
                 str(int(r["replications"])),
                 str(int(r["samples"])),
-                f"{r['mean_ms']:.4g}{_ci(r['mean_ci_low_ms'], r['mean_ci_high_ms'])}",
+                f"{r['mean_ms']:.4g}{_ci(r['mean_ci_low_ms'], r['mean_ci_high_ms'], reps)}",
                 f"{r['p50_ms']:.4g}",
                 p95,
                 f"{r['p99_ms']:.4g}",
@@ -349,6 +357,7 @@ def write_reports(out_dir: str | Path) -> Path:
         f"Scenario `{manifest['source']}`, {manifest['points']} sweep point(s), seed "
         f"{manifest['seed']}, config hash `{manifest['config_hash']}`, gocfdr-des "
         f"{manifest['package_version']} (commit `{manifest['git_commit'] or 'unknown'}`).\n",
+        overrides_note(manifest),
         "## Uplink budget\n",
         "At the mean SNR and the link's nominal distance (a cell's UEs have their own "
         "distances: see the per-UE table).\n",
@@ -402,6 +411,7 @@ def write_reports(out_dir: str | Path) -> Path:
             "## Comparison with the paper\n",
             f"Published values from {reference['source']}; the model column is computed by "
             "this run.\n",
+            paper_warning(manifest),
             comparison_markdown(comparison) + "\n",
         ]
     sections += ["## Model assumptions\n", ASSUMPTIONS]
