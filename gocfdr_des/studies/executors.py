@@ -24,7 +24,7 @@ from typing import TYPE_CHECKING, Any
 import pandas as pd
 from tqdm import tqdm
 
-from gocfdr_des.errors import ScenarioError
+from gocfdr_des.errors import ScenarioError, excerpt
 from gocfdr_des.results.point_store import BadPointFile, PointStore, validate_key
 
 if TYPE_CHECKING:
@@ -233,6 +233,33 @@ def _terminate_workers(pool: ProcessPoolExecutor) -> None:
             process.join(timeout=5)
 
 
+DASK_CONNECT_TIMEOUT_S = 15  # a scheduler that does not answer by then is an error
+DASK_SCHEMES = ("tcp", "tls", "inproc", "ucx", "ws", "wss")
+
+
+def _check_dask_address(address: str) -> None:
+    """Refuse a malformed scheduler address before a client is built around it (a client
+    that fails in its constructor hangs a minute in its own cleanup)."""
+    from distributed.comm.addressing import parse_address, parse_host_port
+
+    try:
+        scheme, location = parse_address(address)
+        if scheme not in DASK_SCHEMES:
+            raise ValueError(f"unknown protocol {scheme!r} (one of {', '.join(DASK_SCHEMES)})")
+        if scheme in ("tcp", "tls", "ws", "wss"):
+            host, port = parse_host_port(location)
+            if not host or any(ch.isspace() for ch in host) or port is None:
+                raise ValueError("expected host:port")
+            if not 0 < int(port) < 65536:
+                raise ValueError(f"port {port} out of range")
+    except (ValueError, TypeError) as exc:
+        raise ScenarioError(
+            f"malformed Dask scheduler address {excerpt(address)}: {exc} "
+            "(expected e.g. tcp://host:8786)",
+            path="--dask",
+        ) from None
+
+
 def _run_dask(
     pending: Sequence[tuple[int, Task]],
     fn: PointFn,
@@ -242,13 +269,17 @@ def _run_dask(
     distributed = _import_distributed()
     own_client = client is None
     if client is None:
+        if address is not None:
+            _check_dask_address(address)
         try:
-            client = distributed.Client(address, set_as_default=False)
+            client = distributed.Client(
+                address, set_as_default=False, timeout=DASK_CONNECT_TIMEOUT_S
+            )
         except (OSError, ValueError) as exc:
             where = f"at {address!r}" if address else "(local cluster)"
             raise ScenarioError(
                 f"cannot connect to the Dask scheduler {where}: {exc}", path="dask"
-            ) from exc
+            ) from None
     futures = {client.submit(fn, task.payload, pure=False): position for position, task in pending}
     try:
         for future in distributed.as_completed(list(futures), loop=client.loop):
