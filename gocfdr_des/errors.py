@@ -19,3 +19,33 @@ class ScenarioError(ValueError):
         if path:
             where += f"{path}: "
         super().__init__(where + message)
+
+
+class RunInterrupted(KeyboardInterrupt):
+    """A run stopped by SIGINT or SIGTERM; ``saved`` of ``total`` points are in ``out``."""
+
+    def __init__(self, saved: int, total: int, out: str | None):
+        self.saved, self.total, self.out = saved, total, out
+        super().__init__(f"{saved} of {total} point(s) saved")
+
+
+EXCERPT_CHARS = 40
+
+
+def excerpt(value: object, limit: int = EXCERPT_CHARS) -> str:
+    """A short, printable, quoted excerpt of ``value`` for an error message.
+
+    Messages about a file never echo the file: they quote at most ``limit`` characters of
+    the offending value, with non-printable characters escaped (``\\n``, ``\\x00``) and
+    ``...`` plus the full length when it was cut.
+    """
+    text = value if isinstance(value, str) else repr(value)
+    shown = "".join(
+        ch if ch.isprintable() and ch != "'" else ch.encode("unicode_escape").decode("ascii")
+        for ch in text[:limit]
+    ).replace("'", "\\'")[:limit]
+    if isinstance(value, str):
+        shown = f"'{shown}'"
+    if len(text) > limit:
+        return f"{shown}... ({len(text)} characters)"
+    return shown
