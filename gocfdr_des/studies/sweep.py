@@ -1,10 +1,11 @@
-"""What every study kind shares about a sweep: its points table, one task per point, the
-base point's Algorithm 1 thresholds and the resolved scenario and reference side files."""
+"""What every study kind shares about a sweep: its points table, the point payload, one task
+per point, the base point's Algorithm 1 thresholds, the resolved scenario and reference files."""
 
 from __future__ import annotations
 
 import json
 from collections.abc import Callable
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -15,7 +16,17 @@ from gocfdr_des.results import files
 from gocfdr_des.results.store import RunStore
 from gocfdr_des.scenario.loader import Point, Scenario
 from gocfdr_des.scenario.reference import load_reference
+from gocfdr_des.scenario.schema import ScenarioSpec
 from gocfdr_des.studies.executors import Task
+
+
+@dataclass(frozen=True)
+class PointPayload:
+    """What a worker needs to simulate one sweep point of the latency and fdr kinds."""
+
+    index: int
+    spec: ScenarioSpec
+    record_trace: bool = True
 
 
 def points_table(scenario: Scenario) -> pd.DataFrame:

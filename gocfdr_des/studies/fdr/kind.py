@@ -24,7 +24,7 @@ from gocfdr_des.studies.fdr import tables as fdr_tables
 from gocfdr_des.studies.fdr.point import simulate_fdr_point
 from gocfdr_des.studies.fdr.report import write_fdr_reports
 from gocfdr_des.studies.kind import FdrRunResult, StudyKind
-from gocfdr_des.studies.latency.point import PointPayload
+from gocfdr_des.studies.sweep import PointPayload
 
 
 def matches(spec: ScenarioSpec) -> bool:

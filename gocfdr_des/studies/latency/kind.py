@@ -18,13 +18,14 @@ from gocfdr_des.studies import sweep
 from gocfdr_des.studies.executors import Task
 from gocfdr_des.studies.kind import StudyKind
 from gocfdr_des.studies.latency import tables
-from gocfdr_des.studies.latency.point import PointPayload, simulate_point
+from gocfdr_des.studies.latency.point import simulate_point
 from gocfdr_des.studies.latency.report import write_reports
 from gocfdr_des.studies.latency.thresholds import (
     add_des_thresholds,
     analytic_thresholds,
     thresholds_json,
 )
+from gocfdr_des.studies.sweep import PointPayload
 
 
 @dataclass

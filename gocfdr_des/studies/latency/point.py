@@ -7,7 +7,6 @@ replication and UE counters), and, for replication 0 only, ``trace`` and ``frame
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 from functools import partial
 from typing import Any
 
@@ -20,14 +19,8 @@ from gocfdr_des.results.statistics import precision_reached
 from gocfdr_des.scenario.schema import ScenarioSpec
 from gocfdr_des.sim.cell import CellRun
 from gocfdr_des.sim.engine import run_cell
+from gocfdr_des.studies.sweep import PointPayload
 from gocfdr_des.vocabulary import END_TO_END_STAGE, FRAME_WAIT_STAGE, QUEUEING_STAGE
-
-
-@dataclass(frozen=True)
-class PointPayload:
-    index: int
-    spec: ScenarioSpec
-    record_trace: bool = True
 
 
 def _stage_row(
