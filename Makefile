@@ -18,14 +18,8 @@ $(STAMP): pyproject.toml
 setup: $(STAMP)
 
 reports: $(STAMP)
-	@for f in $(PAPER_SCENARIOS); do \
-		echo "gocfdr run $$f"; \
-		$(BIN)/gocfdr run $$f --out reports/paper/$$(basename $$f .yaml) --quiet || exit 1; \
-	done
-	@for f in $(EXAMPLE_SCENARIOS); do \
-		echo "gocfdr run $$f"; \
-		$(BIN)/gocfdr run $$f --out reports/examples/$$(basename $$f .yaml) --quiet || exit 1; \
-	done
+	MPLBACKEND=Agg MUJOCO_GL=egl $(BIN)/gocfdr batch $(PAPER_SCENARIOS) $(EXAMPLE_SCENARIOS) \
+		--out-root reports --force
 	@echo "reports written under reports/paper/ and reports/examples/"
 
 lint: $(STAMP)

@@ -201,6 +201,16 @@ def _cmd_report(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def _cmd_batch(args: argparse.Namespace) -> int:
+    from gocfdr_des.studies.batch import run_batch
+
+    for out in run_batch(args.scenario, args.out_root, force=args.force, progress=not args.quiet):
+        if args.quiet:
+            continue
+        print(f"wrote {out}/report.md", file=sys.stderr)
+    return EXIT_OK
+
+
 def _cmd_bench(args: argparse.Namespace) -> int:
     from gocfdr_des.bench.suite import run_all_benchmarks
 
@@ -263,6 +273,22 @@ def build_parser() -> argparse.ArgumentParser:
     )
     overrides(p)
     p.set_defaults(func=_cmd_run)
+
+    p = sub.add_parser(
+        "batch",
+        help="run many scenarios into one report tree, cheapest first, with one progress bar",
+    )
+    p.add_argument("scenario", nargs="+")
+    p.add_argument(
+        "--out-root", required=True, help="each <group>/<name>.yaml goes to OUT_ROOT/<group>/<name>"
+    )
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.add_argument(
+        "--force",
+        action="store_true",
+        help="rewrite report folders that hold a run of another configuration",
+    )
+    p.set_defaults(func=_cmd_batch)
 
     p = sub.add_parser("validate", help="check scenario files without running them")
     p.add_argument("scenario", nargs="+")

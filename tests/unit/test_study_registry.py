@@ -45,3 +45,16 @@ def test_manifest_without_kind_is_latency(tmp_path: Path) -> None:
     assert kind_of_run(tmp_path).name == "latency"
     (tmp_path / files.MANIFEST_JSON).write_text(json.dumps({"scenario": "old"}))
     assert kind_of_run(tmp_path).name == "latency"
+
+
+def test_the_report_batch_runs_the_fast_tables_first_and_the_cosimulation_last() -> None:
+    from gocfdr_des.scenario.loader import load_scenario
+    from gocfdr_des.studies.batch import planned_order
+    from gocfdr_des.studies.registry import kind_of
+
+    from helpers import shipped_scenarios
+
+    scenarios = [load_scenario(p) for p in shipped_scenarios() if p.parent.name != "bench"]
+    kinds = [kind_of(s.spec).name for s in planned_order(scenarios)]
+    assert kinds == sorted(kinds, key=["latency", "fdr", "cosim"].index)
+    assert kinds[0] == "latency" and kinds[-1] == "cosim"
