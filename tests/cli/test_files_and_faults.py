@@ -133,7 +133,7 @@ def test_one_replication_intervals_say_na(tmp_path) -> None:
     out = tmp_path / "run"
     assert main([*_run(out), "--set", "replications.count=1"]) == 0
     report = (out / "report.md").read_text()
-    assert "n/a, one replication" in report
+    assert " [n/a] " in report and "needs at least two replications" in report
     assert "[0, 0.7935]" not in report
 
 

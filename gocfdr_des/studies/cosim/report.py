@@ -154,5 +154,5 @@ def write_cosim_reports(out_dir: str | Path) -> Path:
         "Wall-clock figures (the real-time factor of the co-simulation) are measurements of "
         "the machine, not results: `gocfdr bench` prints them (reports/BENCHMARKS.md).\n"
     )
-    runs.write_text(files.REPORT_MD, "\n".join(sections))
+    runs.write_text(files.REPORT_MD, "\n".join(s for s in sections if s))  # "" = no section
     return runs.path(files.REPORT_MD)

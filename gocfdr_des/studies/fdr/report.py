@@ -228,5 +228,5 @@ def write_fdr_reports(out_dir: str | Path) -> Path:
         _assumptions(spec),
     ]
     report = runs.path(files.REPORT_MD)
-    runs.write_text(files.REPORT_MD, "\n".join(sections))
+    runs.write_text(files.REPORT_MD, "\n".join(s for s in sections if s))  # "" = no section
     return report

@@ -155,7 +155,8 @@ def _frames_table(breakdown: pd.DataFrame) -> str:
     return markdown_table(header, rows)
 
 
-ONE_REPLICATION = " [n/a, one replication]"
+#: an interval from one observation says nothing (the table note explains it)
+ONE_REPLICATION = " [n/a]"
 
 
 def _ci(low: float, high: float, n: int = 2) -> str:
@@ -369,6 +370,9 @@ def write_reports(out_dir: str | Path) -> Path:
         table_md,
         "## Detection latency statistics\n",
         _statistics_table(summary) + "\n",
+        "n/a: a confidence interval needs at least two replications (or faults).\n"
+        if not replicated
+        else "",
         "## Offloading thresholds and Algorithm 1\n",
         "At the mean SNR (analytic model):\n",
         _thresholds_section(thresholds),
@@ -416,5 +420,5 @@ def write_reports(out_dir: str | Path) -> Path:
         ]
     sections += ["## Model assumptions\n", ASSUMPTIONS]
     path = runs.path(files.REPORT_MD)
-    runs.write_text(files.REPORT_MD, "\n".join(sections))
+    runs.write_text(files.REPORT_MD, "\n".join(s for s in sections if s))  # "" = no section
     return path
