@@ -32,13 +32,16 @@ def summary_markdown(summary: pd.DataFrame) -> str:
         label = (
             r["variant"] if isinstance(r.get("variant"), str) and r["variant"] else r["framework"]
         )
-        ci = ""
+        ci = " [n/a]"  # no interval from fewer than two episodes
         if not pd.isna(r.get("fdr_ci_low_s", math.nan)) and math.isfinite(r["fdr_ci_low_s"]):
             ci = f" [{r['fdr_ci_low_s']:.2f}, {r['fdr_ci_high_s']:.2f}]"
+        success_ci = "n/a"
+        if int(r["episodes"]) > 1:
+            success_ci = f"[{r['success_low']:.0%}, {r['success_high']:.0%}]"
         lines.append(
             f"| {label} | {r['task']} | {r['level']} | {int(r['successes'])}/"
-            f"{int(r['episodes'])} ({r['success_rate']:.0%}) | [{r['success_low']:.0%}, "
-            f"{r['success_high']:.0%}] | {int(r['collisions'])} | {int(r['detected'])} | "
+            f"{int(r['episodes'])} ({r['success_rate']:.0%}) | {success_ci} | "
+            f"{int(r['collisions'])} | {int(r['detected'])} | "
             f"{_f(r.get('fdr_mean_s'))}{ci} | {_f(r.get('detection_mean_s'), 3)} | "
             f"{_f(r.get('stop_mean_s'), 3)} | {_f(r.get('execution_mean_s'))} | "
             f"{_f(r.get('rounds_mean'))} |"

@@ -29,9 +29,10 @@ def _s(value: Any, digits: int = 3) -> str:
 
 
 def _ci(row: pd.Series, metric: str) -> str:
+    """`` [low, high]``, or `` [n/a]`` where there is no interval (fewer than two runs)."""
     low, high = row.get(f"{metric}_ci_low_s"), row.get(f"{metric}_ci_high_s")
     if low is None or pd.isna(low) or not math.isfinite(low):
-        return ""
+        return " [n/a]"
     return f" [{low:.2f}, {high:.2f}]"
 
 
