@@ -174,3 +174,19 @@ def test_report_on_an_incomplete_directory(tmp_path, capsys) -> None:
     assert main(["report", str(tmp_path)]) == 2
     err = capsys.readouterr().err
     assert "missing summary.csv" in err and "Traceback" not in err
+
+
+def test_the_readme_minimal_scenario_validates_and_runs(tmp_path) -> None:
+    """The README's minimal scenario is the smallest file that runs: keep the two in step."""
+    import re
+
+    from helpers import REPO
+
+    readme = (REPO / "README.md").read_text()
+    block = re.search(r"```yaml\n(name: minimal\n.*?)```", readme, flags=re.S)
+    assert block is not None, "the README's minimal scenario block is missing"
+    path = tmp_path / "minimal.yaml"
+    path.write_text(block.group(1))
+    assert main(["validate", str(path)]) == 0
+    assert main(["run", str(path), "--out", str(tmp_path / "out"), "--quiet"]) == 0
+    assert (tmp_path / "out" / "report.md").is_file()

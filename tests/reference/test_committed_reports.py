@@ -52,3 +52,22 @@ def test_pointcloud_report_states_its_payload() -> None:
     report = (REPORTS / "offload_pointcloud" / "report.md").read_text()
     assert "point_cloud | 6,220,800" in report
     assert "B1" in report and "12.2 MHz" in report  # the paper column
+
+
+def _committed_runs() -> list:
+    return sorted(p.parent for p in (REPO / "reports").glob("*/*/manifest.json"))
+
+
+@pytest.mark.parametrize("run_dir", _committed_runs(), ids=lambda p: f"{p.parent.name}/{p.name}")
+def test_committed_report_is_of_the_current_scenario_and_code(run_dir) -> None:
+    """A committed report is stale when its scenario file or the package changed since it was
+    written: its manifest's config hash (every resolved point) and package version must be
+    the current ones (regenerate with make reports)."""
+    from gocfdr_des import __version__
+    from gocfdr_des.results.provenance import config_hash
+
+    manifest = json.loads((run_dir / "manifest.json").read_text())
+    scenario = load_scenario(REPO / manifest["source"])
+    assert manifest["config_hash"] == config_hash(scenario), f"stale {run_dir}: make reports"
+    assert manifest["package_version"] == __version__, f"stale {run_dir}: make reports"
+    assert not manifest.get("overrides"), f"{run_dir} was written with --set overrides"
