@@ -12,11 +12,13 @@ from __future__ import annotations
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
 from gocfdr_des.cosim.detection import Detection, detect_motion_fault, detect_task_fault
 from gocfdr_des.cosim.faults import Fault, FaultEvent
+from gocfdr_des.cosim.physics.world import World
 from gocfdr_des.cosim.runner import EpisodeHook, PlanRunner, StepRecord
 from gocfdr_des.cosim.scene_graph import PerceptionNoise, SceneGraph, SceneGraphBuilder
 from gocfdr_des.cosim.task.initial_state import make_world
@@ -66,6 +68,13 @@ def run_nominal(task: str, seed: int) -> EpisodeResult:
     runner = PlanRunner(world, nominal_plan(world, task))
     runner.run()
     runner.hold_all(SETTLE_S)
+    return _result(task, seed, world, runner, wall0)
+
+
+def _result(
+    task: str, seed: int, world: World, runner: PlanRunner, wall0: float, **extra: Any
+) -> EpisodeResult:
+    """The episode's result: the task's success check on the final state."""
     report = check_success(world, task)
     return EpisodeResult(
         task=task,
@@ -76,6 +85,7 @@ def run_nominal(task: str, seed: int) -> EpisodeResult:
         wall_s=time.perf_counter() - wall0,
         steps=tuple(runner.records),
         final_qpos=world.data.qpos.copy(),
+        **extra,
     )
 
 
@@ -165,16 +175,12 @@ def run_episode(
     runner.run(hooks)
     settle_hooks = [f for f in faults if f.event is not None]  # keep animating the human
     runner.hold_all(SETTLE_S, settle_hooks)
-    report = check_success(world, task)
-    return EpisodeResult(
-        task=task,
-        seed=seed,
-        success=report.success,
-        reasons=report.reasons,
-        sim_time_s=world.time_s,
-        wall_s=time.perf_counter() - wall0,
-        steps=tuple(runner.records),
-        final_qpos=world.data.qpos.copy(),
+    return _result(
+        task,
+        seed,
+        world,
+        runner,
+        wall0,
         detections=tuple(detector.detections) if detector else (),
         faults=tuple(f.event for f in faults if f.event is not None),
     )

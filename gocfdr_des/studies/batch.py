@@ -56,7 +56,7 @@ def run_batch(
             source = Path(scenario.source)
             out = root / source.parent.name / source.stem
             bar.set_postfix_str(f"{source.parent.name}/{source.stem}")
-            run(scenario, out, progress=False, force=force)
+            run(scenario, out, progress=progress, force=force)  # its points bar below
             bar.update(units_of(scenario))
             done.append(out)
     return done
