@@ -90,7 +90,7 @@ def same(a: Path, b: Path) -> bool:
 def compare(before: Path, after: Path) -> list[str]:
     files_a = {p.relative_to(before) for p in before.rglob("*") if p.is_file()}
     files_b = {p.relative_to(after) for p in after.rglob("*") if p.is_file()}
-    skip = {p for p in files_a | files_b if "points" in p.parts}  # the point store
+    skip = {p for p in files_a | files_b if "points" in p.parts or p.name == ".gocfdr.lock"}
     out = [f"only in {before}: {p}" for p in sorted(files_a - files_b - skip)]
     out += [f"only in {after}: {p}" for p in sorted(files_b - files_a - skip)]
     out += [
