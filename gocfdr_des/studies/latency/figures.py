@@ -21,6 +21,12 @@ _REGION_COLOURS = {
     "inverse_hybrid": "#f4cccc",
 }
 _SCHEME_COLOURS = {"local_task": "#2a7f62", "local_motion": "#c0392b", "edge": "#1f4e9c"}
+_SCHEME_STYLES = {"local_task": ("o", "-"), "local_motion": ("s", "--"), "edge": ("^", ":")}
+"""Marker and line style per scheme where curves can coincide (the deadline-miss plot)."""
+_DODGE = 1.04
+"""Multiplicative bandwidth offset between neighbouring schemes' points (log axis)."""
+_LABEL_GAP_PT = 4.0
+"""Gap between a B1/B2 line and its label (points), so the line never strikes the text."""
 
 
 def latency_vs_bandwidth(
@@ -84,14 +90,21 @@ def latency_vs_bandwidth(
         value = thresholds.get(name)
         if value is not None and math.isfinite(value) and lo <= value <= hi:
             ax.axvline(value / 1e6, color="k", ls=style, lw=1.1)
+            # beside the line, never on it: a few points to its left, on a white ground so
+            # that the curves and the grid do not cross the text
             ax.annotate(
                 f"{name[:2]} = {value / 1e6:.3g} MHz",
                 (value / 1e6, 0.03),
                 xycoords=("data", "axes fraction"),
+                xytext=(-_LABEL_GAP_PT, 0),
+                textcoords="offset points",
                 rotation=90,
-                ha="right",
+                rotation_mode="anchor",
+                ha="left",
                 va="bottom",
                 fontsize=8,
+                bbox={"boxstyle": "square,pad=0.15", "fc": "white", "ec": "none", "alpha": 0.85},
+                gid=f"threshold-label-{name[:2]}",
             )
     ax.set_xscale("log")
     ax.set_yscale("log")
@@ -157,16 +170,25 @@ def deadline_miss_vs_bandwidth(summary: pd.DataFrame, path: Path, title: str) ->
     if ends["bandwidth_hz"].nunique() < 2:
         return False
     fig, ax = plt.subplots(figsize=(7.0, 4.0), dpi=150)
-    for scheme, frame in ends.groupby("scheme", sort=False):
+    groups = list(ends.groupby("scheme", sort=False))
+    for index, (scheme, frame) in enumerate(groups):
         frame = frame.sort_values("bandwidth_hz")
         p = frame["deadline_miss_p"].to_numpy()
         err = np.vstack([p - frame["deadline_miss_ci_low"], frame["deadline_miss_ci_high"] - p])
+        marker, style = _SCHEME_STYLES.get(scheme, ("o", "-"))
+        # schemes often share a probability (0 or 1): each gets its own marker and line style
+        # and a small multiplicative x offset, so that no curve hides another
+        dodge = _DODGE ** (index - (len(groups) - 1) / 2)
         ax.errorbar(
-            frame["bandwidth_hz"] / 1e6,
+            frame["bandwidth_hz"] / 1e6 * dodge,
             p,
             yerr=err,
-            marker="o",
-            ms=3,
+            marker=marker,
+            ls=style,
+            ms=4.5,
+            mfc="white",
+            mew=1.2,
+            lw=1.4,
             capsize=2,
             color=_SCHEME_COLOURS.get(scheme),
             label=SCHEME_LABELS.get(scheme, scheme),
@@ -178,7 +200,12 @@ def deadline_miss_vs_bandwidth(summary: pd.DataFrame, path: Path, title: str) ->
     ax.set_ylabel(f"P(detection latency > {deadline:g} ms)")
     ax.set_title(title, fontsize=10)
     ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize=7)
+    ax.legend(
+        fontsize=7,
+        title="points offset slightly in bandwidth to stay visible",
+        title_fontsize=6,
+        framealpha=0.9,
+    )
     fig.tight_layout()
     fig.savefig(path)
     plt.close(fig)
