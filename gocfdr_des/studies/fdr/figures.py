@@ -30,17 +30,55 @@ def row_label(row: pd.Series) -> str:
     return str(row["framework"]).replace("_constraint", "")
 
 
+_BAR_IN = 0.45
+"""Width per bar (inches): wide enough for the category stack and the rotated label."""
+_FLAT_NAME_CHARS = 8
+"""Bar names up to this long fit under a bar written flat (7 pt); longer ones stand upright."""
+_GROUP_GAP = 0.7
+"""Gap between two (task, fault type) groups, in bar widths."""
+
+
+def _bar_positions(part: pd.DataFrame) -> tuple[list[float], list[tuple[float, float, str]]]:
+    """x of each bar (groups of one task and fault type, a gap between groups) and each
+    group's (first x, last x, label)."""
+    xs: list[float] = []
+    groups: list[tuple[float, float, str]] = []
+    x = 0.0
+    for (task, fault_type), group in part.groupby(["task", "fault_type"], sort=False):
+        first = x
+        for _ in range(len(group)):
+            xs.append(x)
+            x += 1.0
+        groups.append(
+            (first, x - 1.0, f"{str(task).split('_')[0]}\n{str(fault_type).replace('_', ' ')}")
+        )
+        x += _GROUP_GAP
+    return xs, groups
+
+
 def stacked_breakdown(summary: pd.DataFrame, path: Path, title: str) -> None:
     """Mean FDR time per point as stacked categories; one panel per fault level, bars grouped
-    by task and fault type, error bars the 95 % CI of the mean FDR time."""
+    by task and fault type (the group named above its bars, each bar's framework or variant
+    under it), error bars the 95 % CI of the mean FDR time; the legend below the panels."""
     levels = [lv for lv in ("task", "motion") if lv in set(summary["level"])]
+    parts = [
+        summary[summary["level"] == level].sort_values(["task", "fault_type", "point"])
+        for level in levels
+    ]
+    widths = [
+        max(4.5, _BAR_IN * len(part) + 0.35 * part.groupby(["task", "fault_type"]).ngroups + 1.2)
+        for part in parts
+    ]
     fig, axes = plt.subplots(
-        1, len(levels), figsize=(6.5 * len(levels), 5.2), dpi=150, squeeze=False
+        1,
+        len(levels),
+        figsize=(sum(widths), 5.4),
+        dpi=150,
+        squeeze=False,
+        gridspec_kw={"width_ratios": widths},
     )
-    for ax, level in zip(axes[0], levels, strict=True):
-        part = summary[summary["level"] == level].sort_values(["task", "fault_type", "point"])
-        labels, bottoms = [], None
-        x = range(len(part))
+    for ax, level, part in zip(axes[0], levels, parts, strict=True):
+        x, groups = _bar_positions(part)
         bottoms = [0.0] * len(part)
         for category in FDR_CATEGORIES:
             values = part[f"{category}_mean_s"].fillna(0.0).to_list()
@@ -53,6 +91,7 @@ def stacked_breakdown(summary: pd.DataFrame, path: Path, title: str) -> None:
                 width=0.8,
             )
             bottoms = [b + v for b, v in zip(bottoms, values, strict=True)]
+        tops = list(bottoms)
         if "fdr_ci_low_s" in part:
             low = (part["fdr_mean_s"] - part["fdr_ci_low_s"]).fillna(0.0)
             high = (part["fdr_ci_high_s"] - part["fdr_mean_s"]).fillna(0.0)
@@ -65,18 +104,44 @@ def stacked_breakdown(summary: pd.DataFrame, path: Path, title: str) -> None:
                 capsize=2,
                 lw=0.8,
             )
-        for _, row in part.iterrows():
-            labels.append(
-                f"{row_label(row)}\n{row['task'].split('_')[0]}\n{row['fault_type'].split('_')[0]}"
+            tops = [
+                max(t, float(h))
+                for t, h in zip(tops, part["fdr_ci_high_s"].fillna(0.0), strict=True)
+            ]
+        # headroom for the group names, written inside the top of the panel
+        ax.set_ylim(0, max([*tops, 1e-9]) * 1.22)
+        for index, (first, last, label) in enumerate(groups):
+            ax.annotate(
+                label,
+                ((first + last) / 2, 0.985),
+                xycoords=("data", "axes fraction"),
+                ha="center",
+                va="top",
+                fontsize=7,
             )
-        ax.set_xticks(list(x), labels, fontsize=6)
+            if index:
+                ax.axvline(first - (1 + _GROUP_GAP) / 2, color="0.6", lw=0.6, ls="-")
+        names = [row_label(row) for _, row in part.iterrows()]
+        # a name longer than a bar is wide stands upright, so that neighbours never overlap
+        upright = max(len(n) for n in names) > _FLAT_NAME_CHARS
+        ax.set_xticks(x, names, fontsize=7, rotation=90 if upright else 0)
+        ax.set_xlim(-0.7, x[-1] + 0.7)
         ax.set_ylabel("mean FDR time (s)")
         ax.set_title(f"{level}-level faults")
         ax.grid(axis="y", alpha=0.3)
-    axes[0][0].legend(fontsize=7, loc="upper left")
+    handles, labels = axes[0][0].get_legend_handles_labels()
+    fig.legend(
+        handles,
+        labels,
+        fontsize=7,
+        ncol=len(labels),
+        loc="upper center",
+        bbox_to_anchor=(0.5, 0.0),
+        frameon=False,
+    )
     fig.suptitle(title, fontsize=10)
     fig.tight_layout()
-    fig.savefig(path)
+    fig.savefig(path, bbox_inches="tight")
     plt.close(fig)
 
 
