@@ -9,6 +9,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
+import numpy as np
 import pandas as pd
 
 from gocfdr_des.errors import ScenarioError
@@ -63,8 +64,23 @@ def success_comparison(summary: pd.DataFrame, claims: list[dict]) -> str:
     return "\n".join(lines) + "\n" if len(lines) > 2 else ""
 
 
+def fdr_bars(part: pd.DataFrame) -> tuple[pd.Series, list[pd.Series]]:
+    """Mean FDR time per row (0 where no fault was recovered) and the lower / upper error-bar
+    lengths from the saved Student-t interval (0 where it is undefined: one episode, none)."""
+    nan = pd.Series([math.nan] * len(part), index=part.index)
+    mean = pd.to_numeric(part.get("fdr_mean_s", nan), errors="coerce")
+    low = pd.to_numeric(part.get("fdr_ci_low_s", nan), errors="coerce")
+    high = pd.to_numeric(part.get("fdr_ci_high_s", nan), errors="coerce")
+
+    def length(values: pd.Series) -> pd.Series:
+        finite = values.where(np.isfinite(values.to_numpy(dtype=float)))
+        return finite.fillna(0.0).clip(lower=0.0)
+
+    return mean.fillna(0.0), [length(mean - low), length(high - mean)]
+
+
 def figure(summary: pd.DataFrame, path: Path, title: str) -> None:
-    fig, (left, right) = plt.subplots(1, 2, figsize=(11, 4.2), dpi=150)
+    fig, (left, right) = plt.subplots(1, 2, figsize=(12.5, 4.2), dpi=150)
     part = summary.sort_values(["task", "framework"])
     labels = [
         f"{r['framework'].replace('_constraint', '')}\n{r['task'].split('_')[0]}"
@@ -77,9 +93,9 @@ def figure(summary: pd.DataFrame, path: Path, title: str) -> None:
     left.set_ylim(0, 1.05)
     left.set_ylabel("task success rate (Wilson 95 % CI)")
     left.set_xticks(list(x), labels, fontsize=7)
-    fdr = part.get("fdr_mean_s", pd.Series([math.nan] * len(part))).fillna(0.0)
-    right.bar(x, fdr, color="#c44e52")
-    right.set_ylabel("mean FDR time (s, simulation)")
+    fdr, fdr_err = fdr_bars(part)
+    right.bar(x, fdr, yerr=fdr_err, capsize=2, color="#c44e52")
+    right.set_ylabel("mean FDR time (s, simulation; 95 % CI)")
     right.set_xticks(list(x), labels, fontsize=7)
     for ax in (left, right):
         ax.grid(axis="y", alpha=0.3)
@@ -87,6 +103,88 @@ def figure(summary: pd.DataFrame, path: Path, title: str) -> None:
     fig.tight_layout()
     fig.savefig(path)
     plt.close(fig)
+
+
+KEYFRAMES = ("fault", "verdict", "stop", "recovery_motion", "recovered", "collision")
+"""Keyframe suffixes of the media files (``<stem>_<event>.png``) in causal order, the order
+used where the saved tables give no time for an event."""
+
+
+def keyframe_times(episode: pd.Series, stages: pd.DataFrame | None) -> dict[str, float]:
+    """Seconds since the fault of each keyframe event of one episode, as far as the saved
+    tables give them: the episode row has the verdict, the stop's arrival and the end of the
+    recovery (FDR time), the stage table the start of the first recovery motion. The
+    collision's time is not saved (the row only says whether one happened)."""
+
+    def number(value: object) -> float | None:
+        x = pd.to_numeric(pd.Series([value]), errors="coerce").iloc[0]
+        return float(x) if pd.notna(x) and math.isfinite(x) else None
+
+    times = {
+        "fault": 0.0,
+        "verdict": number(episode.get("detection_s")),
+        "stop": number(episode.get("stop_s")),
+        "recovered": number(episode.get("fdr_s")),
+        "collision": number(episode.get("collision_s")),  # in case a later version saves it
+    }
+    if stages is not None and {"stage", "start_s", "fault_s"} <= set(stages.columns):
+        mine = stages[
+            (stages["point"] == episode["point"])
+            & (stages["replication"] == episode["replication"])
+            & (stages["stage"] == "execution")
+        ]
+        if len(mine):
+            times["recovery_motion"] = number(
+                float(mine["start_s"].min()) - float(mine["fault_s"].iloc[0])
+            )
+    return {k: v for k, v in times.items() if v is not None}
+
+
+def keyframe_order(suffixes: list[str], times: dict[str, float]) -> list[str]:
+    """The keyframe suffixes in the episode's event order: by time where the times are
+    known; an event without one keeps its causal place, right after the event before it."""
+    rank_of = {k: i for i, k in enumerate(KEYFRAMES)}
+    causal = sorted(suffixes, key=lambda k: rank_of.get(k, len(KEYFRAMES)))
+    keys = []
+    previous = -math.inf
+    for rank, suffix in enumerate(causal):
+        t = times.get(suffix)
+        previous = previous if t is None else t  # an unknown time: the last known one
+        keys.append((previous, rank))  # ties keep the causal order
+    return [suffix for _, suffix in sorted(zip(keys, causal, strict=True))]
+
+
+def ordered_media(
+    paths: list[Path], episodes: pd.DataFrame, stages: pd.DataFrame | None = None
+) -> list[Path]:
+    """Media files per rendered episode (episodes by name), each episode's animation first
+    and then its keyframes in event time order, not alphabetically."""
+    rows: dict[str, pd.Series] = {}
+    if {"framework", "task", "fault_kind"} <= set(episodes.columns):
+        rendered = episodes
+        if "rendered" in episodes:
+            rendered = episodes[episodes["rendered"].astype(str).str.lower().isin(["true", "1"])]
+        for _, row in rendered.iterrows():
+            rows.setdefault(f"{row['framework']}_{row['task']}_{row['fault_kind']}", row)
+    by_stem: dict[str, dict[str, Path]] = {}
+    others: list[Path] = []
+    for path in paths:
+        suffix = next((k for k in KEYFRAMES if path.stem.endswith(f"_{k}")), None)
+        if path.suffix == ".png" and suffix is not None:
+            by_stem.setdefault(path.stem[: -len(suffix) - 1], {})[suffix] = path
+        elif path.suffix == ".gif":
+            by_stem.setdefault(path.stem, {})[""] = path
+        else:
+            others.append(path)
+    ordered: list[Path] = []
+    for stem in sorted(by_stem):
+        frames = by_stem[stem]
+        if "" in frames:
+            ordered.append(frames.pop(""))
+        row = rows.get(stem)
+        times = keyframe_times(row, stages) if row is not None else {}
+        ordered += [frames[k] for k in keyframe_order(list(frames), times)]
+    return ordered + sorted(others)
 
 
 def write_cosim_reports(out_dir: str | Path) -> Path:
@@ -102,7 +200,15 @@ def write_cosim_reports(out_dir: str | Path) -> Path:
     name = manifest["scenario"]
     figure(summary, runs.path(files.COSIM_PNG), f"{name}: success and FDR time (MuJoCo)")
     media_dir = Path(out_dir) / files.MEDIA_DIR
-    media = sorted(media_dir.glob("*")) if media_dir.is_dir() else []
+    media = (
+        ordered_media(
+            list(media_dir.glob("*")),
+            episodes,
+            runs.table(files.COSIM_STAGES_CSV) if runs.exists(files.COSIM_STAGES_CSV) else None,
+        )
+        if media_dir.is_dir()
+        else []
+    )
     sections = [
         f"# {name}\n",
         f"{manifest['description']}\n",
@@ -142,14 +248,16 @@ def write_cosim_reports(out_dir: str | Path) -> Path:
         ]
     if media:
         sections.append("## Rendered episodes (replication 0)\n")
+        lines = []
         for path in media:
             rel = f"{files.MEDIA_DIR}/{path.name}"
-            sections.append(
+            lines.append(
                 f"![{path.stem}]({rel})"
                 if path.suffix == ".png"
                 else f"- animation: [{path.name}]({rel})"
             )
-        sections.append("")
+        # one block, ended by a blank line (a bare "" section would be dropped below)
+        sections.append("\n".join(lines) + "\n")
     sections.append(
         "Wall-clock figures (the real-time factor of the co-simulation) are measurements of "
         "the machine, not results: `gocfdr bench` prints them (reports/BENCHMARKS.md).\n"
