@@ -114,6 +114,7 @@ def run_episode_row(
         "success": result.success,
         "reasons": "; ".join(result.reasons),
         "collision": t.collision_s is not None,
+        "collision_s": since_fault(t.collision_s),  # first robot-human contact
         "detected": t.verdict_s is not None,
         "fdr_s": t.fdr_s,
         "visible_s": since_fault(t.visible_s),

@@ -116,8 +116,8 @@ used where the saved tables give no time for an event."""
 def keyframe_times(episode: pd.Series, stages: pd.DataFrame | None) -> dict[str, float]:
     """Seconds since the fault of each keyframe event of one episode, as far as the saved
     tables give them: the episode row has the verdict, the stop's arrival and the end of the
-    recovery (FDR time), the stage table the start of the first recovery motion. The
-    collision's time is not saved (the row only says whether one happened)."""
+    recovery (FDR time) and the first robot-human contact, the stage table the start of the
+    first recovery motion."""
 
     def number(value: object) -> float | None:
         x = pd.to_numeric(pd.Series([value]), errors="coerce").iloc[0]
@@ -128,7 +128,7 @@ def keyframe_times(episode: pd.Series, stages: pd.DataFrame | None) -> dict[str,
         "verdict": number(episode.get("detection_s")),
         "stop": number(episode.get("stop_s")),
         "recovered": number(episode.get("fdr_s")),
-        "collision": number(episode.get("collision_s")),  # in case a later version saves it
+        "collision": number(episode.get("collision_s")),  # absent in runs before it was saved
     }
     if stages is not None and {"stage", "start_s", "fault_s"} <= set(stages.columns):
         mine = stages[
