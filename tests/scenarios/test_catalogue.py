@@ -26,8 +26,13 @@ def _kind(scenario) -> str:
     return "cosim" if scenario.spec.cosim is not None else "fdr"
 
 
+#: run settings, not results (this test turns rendering off where the committed run had it on)
+RUN_SETTINGS = ["rendered"]
+
+
 def _read(path) -> pd.DataFrame:
-    return pd.read_parquet(path) if path.suffix == ".parquet" else pd.read_csv(path)
+    table = pd.read_parquet(path) if path.suffix == ".parquet" else pd.read_csv(path)
+    return table.drop(columns=RUN_SETTINGS, errors="ignore")
 
 
 def _first_replications(table: pd.DataFrame, count: int) -> pd.DataFrame:
