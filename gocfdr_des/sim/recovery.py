@@ -81,22 +81,46 @@ class RecoveryStrategy(Protocol):
         ...
 
 
-def send_stop(
-    downlink: SharedLink, radio: Radio, stop_bytes: int, ue: int
+def send_downlink(
+    downlink: SharedLink,
+    radio: Radio,
+    size_bytes: int,
+    *,
+    stage: str,
+    representation: str,
+    frame: int,
+    ue: int,
 ) -> Generator[simpy.Event, object, StageRecord]:
-    """The emergency-stop command down the downlink, as the stage record of its transfer."""
-    record = yield from downlink.transfer(radio, stop_bytes)
+    """A command of ``size_bytes`` down the downlink, as the stage record of its transfer."""
+    record = yield from downlink.transfer(radio, size_bytes)
     return StageRecord(
-        frame=-1,
-        stage="stop_command",
+        frame=frame,
+        stage=stage,
         location="downlink",
         resource="downlink",
         request_s=record.request_s,
         start_s=record.start_s,
         end_s=record.end_s,
-        payload_bytes=stop_bytes,
-        representation="stop_command",
+        payload_bytes=size_bytes,
+        representation=representation,
         ue=ue,
+    )
+
+
+def send_stop(
+    downlink: SharedLink, radio: Radio, stop_bytes: int, ue: int
+) -> Generator[simpy.Event, object, StageRecord]:
+    """The emergency-stop command down the downlink, as the stage record of its transfer."""
+    return (
+        yield from send_downlink(
+            downlink,
+            radio,
+            stop_bytes,
+            stage="stop_command",
+            representation="stop_command",
+            frame=-1,
+            ue=ue,
+        )
     )
 
 
@@ -203,20 +227,14 @@ class RecoveryProtocol:
             if verdict.ok:
                 attempt.verified = True
                 break
-        size_bytes = strategy.command_bytes(attempt)
-        record = yield from self.downlink.transfer(self.down_radios[attempt.ue], size_bytes)
-        attempt.records.append(
-            StageRecord(
-                frame=attempt.frame,
-                stage="downlink",
-                location="downlink",
-                resource="downlink",
-                request_s=record.request_s,
-                start_s=record.start_s,
-                end_s=record.end_s,
-                payload_bytes=size_bytes,
-                representation="recovery_command",
-                ue=attempt.ue,
-            )
+        command = yield from send_downlink(
+            self.downlink,
+            self.down_radios[attempt.ue],
+            strategy.command_bytes(attempt),
+            stage="downlink",
+            representation="recovery_command",
+            frame=attempt.frame,
+            ue=attempt.ue,
         )
+        attempt.records.append(command)
         yield from strategy.execute(attempt)
