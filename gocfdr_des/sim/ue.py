@@ -59,6 +59,28 @@ def _group_steps(steps: list[CostedStep]) -> list[list[CostedStep]]:
     return groups
 
 
+def _plan(groups: list[list[CostedStep]]) -> list[tuple]:
+    """Per-step constants of each group, worked out once per pipeline switch:
+    ``(group, always-steps, first step, check at the group's head, items)`` where each item
+    is ``(costed, stage, fixed duration or None, on_fault)``."""
+    plan = []
+    for group in groups:
+        first = group[0].step
+        items = tuple(
+            (
+                c,
+                c.step.stage,
+                c.duration_s if c.cost is None or isinstance(c.cost, Fixed) else None,
+                c.step.when == "on_fault",
+            )
+            for c in group
+        )
+        always = [c for c in group if c.step.when == "always"]
+        always_items = tuple(item for item in items if item[0].step.when == "always")
+        plan.append((group, always, always_items, items, first, first.when == "on_fault"))
+    return plan
+
+
 class UEPipeline:
     """Camera, UE device and the per-frame steps of one UE."""
 
@@ -89,6 +111,7 @@ class UEPipeline:
         self.env = env
         self.ue = ue
         self.groups = _group_steps(steps)
+        self._steps_plan = _plan(self.groups)
         self.scheme: str | None = None
         self.on_transfer: Callable[[float, float], None] | None = None
         self.link = link
@@ -124,6 +147,7 @@ class UEPipeline:
         """Switch the pipeline (frames admitted from now on use ``steps``)."""
         self.scheme = scheme
         self.groups = _group_steps(steps)
+        self._steps_plan = _plan(self.groups)
 
     # -- camera -----------------------------------------------------------------------
     def _captures(self, stop_s: float) -> Generator[tuple[float, list[Fault] | None], None, None]:
@@ -145,6 +169,41 @@ class UEPipeline:
             index += 1
 
     def run_camera(self, stop_s: float) -> Generator[simpy.Event, object, None]:
+        if self.camera.trigger == "fault" or self.observe is not None:
+            yield from self._run_camera_general(stop_s)
+            return
+        # the common case, a periodic camera without physics: the loop of _captures and
+        # _run_camera_general inlined, and a skipped capture that nobody records is counted
+        # without building its frame
+        env = self.env
+        camera = self.camera
+        first_s, period_s, jitter_s = camera.first_capture_s, camera.period_s, camera.jitter_s
+        normal = self.camera_rng.normal
+        max_in_flight = self.admission.max_in_flight
+        skip = self.admission.frame_policy == "skip" and not self.record_frames
+        future = self._future
+        index = 0
+        while True:
+            capture_s = first_s + index * period_s
+            if capture_s > stop_s:
+                return
+            if jitter_s > 0:
+                capture_s += abs(normal(0.0, jitter_s))
+            if capture_s > env.now:
+                yield env.timeout(capture_s - env.now)
+            while future and future[0].time_s <= capture_s:
+                self.pending.append(future.popleft())
+            self.captured += 1
+            if skip and self.in_flight >= max_in_flight:
+                self.dropped += 1
+            else:
+                frame = Frame(self.ue, index, env.now, list(self.pending))
+                if self.record_frames:
+                    self.frames.append(frame)
+                self._admit(frame)
+            index += 1
+
+    def _run_camera_general(self, stop_s: float) -> Generator[simpy.Event, object, None]:
         env = self.env
         for index, (capture_s, shown) in enumerate(self._captures(stop_s)):
             if capture_s > env.now:
@@ -206,11 +265,18 @@ class UEPipeline:
     def _process(self, frame: Frame) -> Generator[simpy.Event, object, None]:
         env = self.env
         shows_fault = frame.shows_fault or self.every_frame_faulty
+        # a frame that shows no fault and is not recorded is reachable from nowhere, so its
+        # step records would be built for nobody
+        keep = self.record_frames or bool(frame.faults)
         frame.scheme = self.scheme
-        for group in self.groups:  # the steps in force when the frame was admitted
-            if group[0].step.when == "on_fault" and frame.flagged is None and frame.faults:
+        # the steps in force when the frame was admitted
+        for group, always, always_items, items, _, head_on_fault in self._steps_plan:
+            if head_on_fault and frame.flagged is None and frame.faults:
                 shows_fault = self._check(frame)
-            steps = [c for c in group if shows_fault or c.step.when == "always"]
+            if shows_fault:
+                steps, step_items = group, items
+            else:
+                steps, step_items = always, always_items
             if not steps:
                 continue
             first = steps[0].step
@@ -219,53 +285,58 @@ class UEPipeline:
                 record = yield from self.link.transfer(self.radio, costed.payload_bytes or 0)
                 if self.on_transfer is not None and record.end_s > record.request_s:
                     self.on_transfer(record.payload_bytes, record.end_s - record.request_s)
-                frame.steps.append(
-                    StageRecord(
-                        frame=frame.index,
-                        stage=first.stage,
-                        location="uplink",
-                        resource=self.link.name,
-                        request_s=record.request_s,
-                        start_s=record.start_s,
-                        end_s=record.end_s,
-                        payload_bytes=costed.payload_bytes,
-                        representation=costed.representation,
-                        ue=self.ue,
+                if keep:
+                    frame.steps.append(
+                        StageRecord(
+                            frame=frame.index,
+                            stage=first.stage,
+                            location="uplink",
+                            resource=self.link.name,
+                            request_s=record.request_s,
+                            start_s=record.start_s,
+                            end_s=record.end_s,
+                            payload_bytes=costed.payload_bytes,
+                            representation=costed.representation,
+                            ue=self.ue,
+                        )
                     )
-                )
                 continue
-            device = self.devices[first.location]
+            location = first.location
+            device = self.devices[location]
             request_s = env.now
-            if first.location == "edge":
+            if location == "edge":
                 priority = 0 if (self.edge_priority and frame.claims_motion_fault) else 1
                 grant = device.request(gpus=steps[0].gpus, priority=priority)
             else:
                 grant = device.request()
             with grant:
                 yield grant
-                for costed in steps:
-                    if costed.step.when == "on_fault" and frame.flagged is None and frame.faults:
+                for costed, stage, fixed_s, on_fault in step_items:
+                    if on_fault and frame.flagged is None and frame.faults:
                         # the check's verdict comes between the always and on-fault stages,
                         # inside the same hold of the device
                         shows_fault = self._check(frame)
                         if not shows_fault:
                             break
                     start_s = env.now
-                    yield env.timeout(self._cost_s(costed))
-                    frame.steps.append(
-                        StageRecord(
-                            frame=frame.index,
-                            stage=costed.step.stage,
-                            location=first.location,
-                            resource=first.location,
-                            request_s=request_s,
-                            start_s=start_s,
-                            end_s=env.now,
-                            payload_bytes=None,
-                            representation=None,
-                            ue=self.ue,
-                        )
+                    yield env.timeout(
+                        fixed_s if fixed_s is not None else float(costed.cost.sample(self.cost_rng))
                     )
+                    if keep:
+                        frame.steps.append(
+                            StageRecord(
+                                frame=frame.index,
+                                stage=stage,
+                                location=location,
+                                resource=location,
+                                request_s=request_s,
+                                start_s=start_s,
+                                end_s=env.now,
+                                payload_bytes=None,
+                                representation=None,
+                                ue=self.ue,
+                            )
+                        )
                     request_s = env.now
         frame.done_s = env.now
         self.processed += 1
