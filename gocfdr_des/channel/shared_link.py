@@ -20,6 +20,7 @@ paper's static channel, and a lone transfer takes exactly ``Psi / (B log2(1 + SN
 
 from __future__ import annotations
 
+import bisect
 import math
 from collections.abc import Generator
 from dataclasses import dataclass, field
@@ -232,7 +233,10 @@ class SharedLink:
     ) -> None:
         if first is None:
             return
-        touched = int(np.searchsorted(edges, until_s, side="left"))  # blocks begun before until
+        if isinstance(edges, list):  # the pure-Python epoch: no array round trip
+            touched = bisect.bisect_left(edges, until_s)  # blocks begun before until
+        else:
+            touched = int(np.searchsorted(edges, until_s, side="left"))
         touched = max(1, min(touched, len(rates[0])))
         for item, row in zip(serving, rates, strict=True):
             radio = item.radio
@@ -282,29 +286,38 @@ class SharedLink:
             a.radio.gains.gains(first, max_blocks).tolist() if a.radio.gains is not None else None
             for a in serving
         ]
+        # per-transfer constants of the block loop: the rate's factor before the spectral
+        # efficiency (the same products, in the same order) and the mean gain
+        factors = [split * time_share * share_hz for split in splits]
+        means = [a.radio.budget.fading.mean for a in serving]
         finish = [math.inf] * n
         left = [a.remaining_bits for a in serving]
         edges = [now]
         rates: list[list[float]] = [[] for _ in serving]
         end_s = math.inf
         fixed = self.rate_mode == "fixed"
+        target_se = self.target_se
+        log1p = math.log1p
+        start = now
         for j in range(max_blocks):
-            start = edges[-1]
             stop = min((first + j + 1) * coherence_s, t_change)
-            for i, item in enumerate(serving):
-                g = gains[i][j] if gains[i] is not None else item.radio.budget.fading.mean
-                spectral = math.log1p(scale[i] * g) / _LN2
+            span = stop - start
+            for i in range(n):
+                row = gains[i]
+                g = row[j] if row is not None else means[i]
+                spectral = log1p(scale[i] * g) / _LN2
                 if fixed:
-                    spectral = self.target_se if spectral >= self.target_se else 0.0
-                rate = splits[i] * time_share * share_hz * spectral
+                    spectral = target_se if spectral >= target_se else 0.0
+                rate = factors[i] * spectral
                 rates[i].append(rate)
-                if rate > 0 and left[i] <= rate * (stop - start):
+                if rate > 0 and left[i] <= rate * span:
                     finish[i] = start + left[i] / rate
                     end_s = min(end_s, finish[i])
-                left[i] -= rate * (stop - start)
+                left[i] -= rate * span
             edges.append(stop)
             if end_s < math.inf or stop >= t_change:
                 return edges, rates, first, min(end_s, stop), finish
+            start = stop
         return None
 
     @staticmethod
