@@ -27,6 +27,7 @@ from gocfdr_des.sim.cell import ue_distances_m
 from gocfdr_des.sim.engine import simulate_throughput
 
 SCHEME = "local_motion"
+TARGET_EVENTS_RATIO = 0.8  # issue 10: events/s of the DES at >= 0.8 of bare SimPy
 
 
 def _events(env: simpy.Environment) -> int:
@@ -126,8 +127,10 @@ def cell_benchmark(scenario_path: Path, duration_s: float = 120.0, repeats: int 
             f"{frames:>6d}  wall {best[name]:7.3f} s  {rates[name][0]:>10.0f} events/s  "
             f"{rates[name][1]:7.1f} simulated s per wall s"
         )
+    ratio = rates["des"][0] / rates["bare"][0]
+    verdict = "met" if ratio >= TARGET_EVENTS_RATIO else "missed"
     lines.append(
-        f"ratio DES / bare: events/s {rates['des'][0] / rates['bare'][0]:.3f} (target >= 0.5), "
+        f"ratio DES / bare: events/s {ratio:.3f} (target >= {TARGET_EVENTS_RATIO:g}: {verdict}), "
         f"simulated time per wall second {rates['des'][1] / rates['bare'][1]:.3f}"
     )
     return "\n".join(lines)

@@ -21,6 +21,7 @@ from gocfdr_des.scenario.loader import load_scenario
 from gocfdr_des.sim.engine import simulate_throughput
 
 SCHEME = "local_motion"
+TARGET_RATIO = 0.8  # issue 10: the DES at >= 0.8 of bare SimPy
 
 
 def bare_simpy_frames(
@@ -80,6 +81,7 @@ def run_benchmark(simulated_s: float = 2000.0, repeats: int = 3) -> str:
         best_bare = min(best_bare, time.perf_counter() - start)
     des_fps = frames_des / best_des
     bare_fps = frames_bare / best_bare
+    ratio = des_fps / bare_fps
     return "\n".join(
         [
             f"benchmark: detection pipeline ({SCHEME}, {spec.camera.fps_hz:g} fps camera, "
@@ -89,6 +91,7 @@ def run_benchmark(simulated_s: float = 2000.0, repeats: int = 3) -> str:
             f"{des_fps:12.0f} frames/s",
             f"bare SimPy  frames processed {frames_bare:>8d}  wall {best_bare:8.3f} s  "
             f"{bare_fps:12.0f} frames/s",
-            f"ratio DES / bare = {des_fps / bare_fps:.3f} (target >= 0.5)",
+            f"ratio DES / bare = {ratio:.3f} (target >= {TARGET_RATIO:g}: "
+            f"{'met' if ratio >= TARGET_RATIO else 'missed'})",
         ]
     )
