@@ -141,6 +141,10 @@ class SharedLink:
         radios; a radio with several transfers in flight splits its rate equally among them
         (so a UE never gets more than one share, nor more than its power).
         """
+        if len(serving) == 1:  # the common case: the same values without the count
+            if self.access == "ofdma":
+                return bandwidth_hz / 1, 1.0, [1.0 / 1]
+            return bandwidth_hz, 1.0 / 1, [1.0 / 1]
         counts: dict[int, int] = {}
         for item in serving:
             counts[id(item.radio)] = counts.get(id(item.radio), 0) + 1
@@ -242,7 +246,8 @@ class SharedLink:
             radio = item.radio
             if radio.gains is None:
                 continue
-            for j in range(touched):
+            # blocks up to the radio's last counted one are skipped (they would not count)
+            for j in range(max(0, radio.last_block - first + 1), touched):
                 block = first + j
                 if block > radio.last_block:
                     radio.last_block = block
