@@ -14,6 +14,7 @@ from __future__ import annotations
 from collections import deque
 from collections.abc import Callable, Generator
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 import simpy
@@ -59,15 +60,32 @@ def _group_steps(steps: list[CostedStep]) -> list[list[CostedStep]]:
     return groups
 
 
-def _plan(groups: list[list[CostedStep]]) -> list[tuple]:
-    """Per-step constants of each group, worked out once per pipeline switch:
-    ``(group, always-steps, first step, check at the group's head, items)`` where each item
-    is ``(costed, stage, fixed duration or None, on_fault)``."""
+class _StepItem(NamedTuple):
+    """One step of a group with its constants: the fixed duration (None: sampled)."""
+
+    costed: CostedStep
+    stage: str
+    fixed_s: float | None
+    on_fault: bool
+
+
+class _GroupPlan(NamedTuple):
+    """A group's steps, all of them and the always-run ones only, worked out once per
+    pipeline switch so that a frame does no per-step bookkeeping."""
+
+    steps: list[CostedStep]
+    always: list[CostedStep]
+    items: tuple[_StepItem, ...]
+    always_items: tuple[_StepItem, ...]
+    head_on_fault: bool  # the check's verdict comes before the group
+
+
+def _plan(groups: list[list[CostedStep]]) -> list[_GroupPlan]:
+    """The :class:`_GroupPlan` of every group."""
     plan = []
     for group in groups:
-        first = group[0].step
         items = tuple(
-            (
+            _StepItem(
                 c,
                 c.step.stage,
                 c.duration_s if c.cost is None or isinstance(c.cost, Fixed) else None,
@@ -75,9 +93,15 @@ def _plan(groups: list[list[CostedStep]]) -> list[tuple]:
             )
             for c in group
         )
-        always = [c for c in group if c.step.when == "always"]
-        always_items = tuple(item for item in items if item[0].step.when == "always")
-        plan.append((group, always, always_items, items, first, first.when == "on_fault"))
+        plan.append(
+            _GroupPlan(
+                group,
+                [c for c in group if c.step.when == "always"],
+                items,
+                tuple(item for item in items if not item.on_fault),
+                group[0].step.when == "on_fault",
+            )
+        )
     return plan
 
 
@@ -256,12 +280,6 @@ class UEPipeline:
         self.env.process(self._process(frame))
 
     # -- one frame ------------------------------------------------------------------------
-    def _cost_s(self, costed: CostedStep) -> float:
-        cost = costed.cost
-        if cost is None or isinstance(cost, Fixed):
-            return costed.duration_s
-        return float(cost.sample(self.cost_rng))
-
     def _process(self, frame: Frame) -> Generator[simpy.Event, object, None]:
         env = self.env
         shows_fault = frame.shows_fault or self.every_frame_faulty
@@ -270,7 +288,7 @@ class UEPipeline:
         keep = self.record_frames or bool(frame.faults)
         frame.scheme = self.scheme
         # the steps in force when the frame was admitted
-        for group, always, always_items, items, _, head_on_fault in self._steps_plan:
+        for group, always, items, always_items, head_on_fault in self._steps_plan:
             if head_on_fault and frame.flagged is None and frame.faults:
                 shows_fault = self._check(frame)
             if shows_fault:
