@@ -30,6 +30,7 @@ def run(
     workers: int | None = None,
     dask_address: str | None = None,
     resume: bool = False,
+    limits: bool = True,
     force: bool = False,
 ) -> RunResult:
     """Run a scenario (a path or a loaded :class:`Scenario`) into ``out_dir``.
@@ -37,7 +38,8 @@ def run(
     ``overrides``: ``key=value`` texts applied to a scenario given by path; ``executor``:
     ``"serial"``, ``"processes"`` (a local pool of ``workers``, default one per core) or
     ``"dask"`` (``dask_address``); ``resume`` keeps the finished points of an earlier run
-    of the same configuration in ``out_dir``; ``force`` writes into a non-empty folder that
+    of the same configuration in ``out_dir``; ``limits=False`` lifts the work and memory
+    limits (:mod:`gocfdr_des.scenario.limits`); ``force`` writes into a non-empty folder that
     holds no run of this configuration. Safe to call from a plain script (no
     ``if __name__ == "__main__"`` guard needed). See :func:`gocfdr_des.studies.run.run`.
     """
@@ -52,6 +54,7 @@ def run(
         workers=workers,
         dask_address=dask_address,
         resume=resume,
+        limits=limits,
         force=force,
     )
 

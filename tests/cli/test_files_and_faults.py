@@ -263,6 +263,12 @@ def test_run_signature_shows_its_options() -> None:
 
     params = inspect.signature(gocfdr_des.run).parameters
     assert {"executor", "workers", "resume", "force", "overrides", "dask_address"} <= set(params)
+    # the lazy top-level wrapper offers exactly the options of the runner, with its defaults
+    from gocfdr_des.studies.run import run as runner
+
+    full = inspect.signature(runner).parameters
+    assert list(params) == list(full)
+    assert [p.default for p in params.values()] == [p.default for p in full.values()]
 
 
 # --- the lock, signals and orphaned workers -----------------------------------------------
