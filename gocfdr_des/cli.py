@@ -211,6 +211,19 @@ def _cmd_batch(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def _cmd_calibration(args: argparse.Namespace) -> int:
+    from gocfdr_des.compute.calibration import calibration_groups, calibration_table, residuals
+
+    if args.csv:
+        import pandas as pd
+
+        rows = [r for name in calibration_groups() for r in residuals(name)]
+        pd.DataFrame(rows).to_csv(sys.stdout, index=False)
+    else:
+        print(calibration_table())
+    return EXIT_OK
+
+
 def _cmd_bench(args: argparse.Namespace) -> int:
     from gocfdr_des.bench.suite import run_all_benchmarks
 
@@ -328,6 +341,14 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("report", help="rebuild the report of a run directory from its files")
     p.add_argument("dir")
     p.set_defaults(func=_cmd_report)
+
+    p = sub.add_parser(
+        "calibration",
+        help="the inference calibration groups: fitted MFU/MBU/overhead, fallbacks, and "
+        "every sample's predicted vs measured TTFT/TPOT",
+    )
+    p.add_argument("--csv", action="store_true", help="the per-sample residuals as CSV")
+    p.set_defaults(func=_cmd_calibration)
 
     p = sub.add_parser("bench", help="throughput benchmarks (DES against bare SimPy, sweeps)")
     p.add_argument("--simulated-s", type=float, default=2000.0)

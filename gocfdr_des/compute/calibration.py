@@ -1,18 +1,40 @@
-"""Calibrate the efficiency factors of the cost model against published measurements.
+"""Calibrate the efficiency factors of the cost model per model family and serving stack.
 
 Each measurement of ``compute/data/measurements.yaml`` (a model on ``gpus`` accelerators at
-batch 1, with its TTFT and/or TPOT, or a reported MFU/MBU) gives one sample of the achieved
-fraction of peak: decode ``MBU = bytes moved per step / (TPOT - all-reduce time) / peak
-bytes/s``; prefill ``MFU = FLOP / (TTFT - all-reduce time) / peak FLOP/s``. The calibrated
-factor is the median over samples (robust to one odd benchmark).
+batch 1, with its TTFT and/or TPOT, or a reported MBU) belongs to a *family* (``text`` or
+``vision``: whether the model has an image encoder) and a *stack* (``vllm``,
+``tensorrt-llm``, ...). A calibration group of ``compute/data/calibration_groups.yaml``
+selects measurements by family and stack and fits its own efficiencies from them:
+
+* **decode (MBU)**: each TPOT gives ``MBU = bytes moved per step / (TPOT - all-reduce
+  time) / peak bytes/s`` (the roofline decode step of :mod:`~gocfdr_des.compute.inference`
+  at MBU 1, divided by the measured time); a reported MBU is one sample as it is. The
+  group's MBU is the median (robust to one odd benchmark).
+* **prefill (MFU and TTFT overhead)**: least squares of ``log(predicted / measured TTFT)``
+  over the group's TTFT samples, the prediction being the cost model's own prefill
+  ``max(FLOP / (MFU peak), weights / (MBU bandwidth)) + all-reduce + overhead`` at the
+  group's MBU (:func:`scipy.optimize.least_squares`). The overhead (the intercept of TTFT
+  over prompt length: scheduling, tokenisation, the client's round trip) is fitted only
+  where the samples span at least two prompt lengths, else it is 0.
+
+A group with fewer than ``min_samples`` samples of a quantity takes that quantity from its
+parent group and records why (:attr:`GroupCalibration.notes`); a root group without enough
+samples is an error that names the counts. :func:`residuals` gives every sample's predicted
+and measured TTFT/TPOT under a group's fit (``gocfdr calibration`` prints them).
 """
 
 from __future__ import annotations
 
+import math
 import statistics
 from dataclasses import dataclass, replace
 from functools import cache
+from importlib import resources
 from typing import Any
+
+import numpy as np
+import yaml
+from scipy.optimize import least_squares
 
 from gocfdr_des.compute.cards import (
     ModelCard,
@@ -21,8 +43,10 @@ from gocfdr_des.compute.cards import (
     serving_measurements,
 )
 from gocfdr_des.compute.inference import Efficiency, InferenceCostModel
+from gocfdr_des.errors import ScenarioError
 
 _UNIT = Efficiency(compute=1.0, bandwidth=1.0)
+FAMILIES = ("text", "vision")
 
 
 @dataclass(frozen=True)
@@ -33,6 +57,36 @@ class CalibrationSample:
     gpus: int
     quantity: str  # "mfu" or "mbu"
     value: float
+
+
+@dataclass(frozen=True)
+class CalibrationGroup:
+    """Which measurements a group fits: by family and stack (``None``: any)."""
+
+    name: str
+    description: str
+    family: str | None
+    stack: str | None
+    parent: str | None
+    min_samples: int
+
+    def selects(self, entry: dict[str, Any]) -> bool:
+        return (self.family is None or family_of(entry) == self.family) and (
+            self.stack is None or str(entry.get("stack", "")) == self.stack
+        )
+
+
+@dataclass(frozen=True)
+class GroupCalibration:
+    """A group's fitted efficiencies, where each quantity came from, and why."""
+
+    group: str
+    efficiency: Efficiency
+    decode_samples: int
+    prefill_samples: int
+    bandwidth_from: str
+    compute_from: str
+    notes: tuple[str, ...]
 
 
 def _card(entry: dict[str, Any]) -> ModelCard:
@@ -58,29 +112,59 @@ def _card(entry: dict[str, Any]) -> ModelCard:
     )
 
 
+def family_of(entry: dict[str, Any]) -> str:
+    """``text`` or ``vision``: the entry's ``family``, else whether its model sees images."""
+    if entry.get("family"):
+        return str(entry["family"])
+    return "vision" if _card(entry).vision is not None else "text"
+
+
+def card_family(card: ModelCard) -> str:
+    return "vision" if card.vision is not None else "text"
+
+
+def _cost_model(entry: dict[str, Any], efficiency: Efficiency = _UNIT) -> InferenceCostModel:
+    return InferenceCostModel(
+        _card(entry),
+        hardware_card(str(entry["hardware"])),
+        tp=int(entry.get("gpus", 1)),
+        efficiency=efficiency,
+        memory_usable_fraction=1.0,
+    )
+
+
+def _tokens(entry: dict[str, Any]) -> tuple[int, int]:
+    return int(entry.get("prompt_tokens") or 1), int(entry.get("output_tokens") or 1)
+
+
+def _decode_mbu(entry: dict[str, Any]) -> list[float]:
+    """The entry's decode MBU samples: reported, and implied by its TPOT."""
+    out = []
+    if entry.get("mbu") is not None:
+        out.append(float(entry["mbu"]))
+    if entry.get("tpot_s") is not None:
+        model = _cost_model(entry)
+        prompt, output = _tokens(entry)
+        ideal = model.decode_step_s(prompt + output / 2) - model._allreduce_s(1)
+        spent = float(entry["tpot_s"]) - model._allreduce_s(1)
+        if spent > 0:
+            out.append(ideal / spent)
+    return out
+
+
 def samples(entries: tuple[dict[str, Any], ...] | None = None) -> list[CalibrationSample]:
-    """One MFU/MBU sample per usable number in the measurement entries."""
+    """One MFU/MBU sample per usable number in the measurement entries (the MFU implied by a
+    TTFT at zero overhead, where the prefill is compute bound at peak)."""
     out: list[CalibrationSample] = []
     for entry in entries if entries is not None else serving_measurements():
         card = _card(entry)
-        hardware = hardware_card(str(entry["hardware"]))
-        gpus = int(entry.get("gpus", 1))
-        model = InferenceCostModel(
-            card, hardware, tp=gpus, efficiency=_UNIT, memory_usable_fraction=1.0
-        )
-        common = (str(entry.get("source", "")), card.name, hardware.name, gpus)
-        if entry.get("mbu") is not None:
-            out.append(CalibrationSample(*common, "mbu", float(entry["mbu"])))
+        model = _cost_model(entry)
+        common = (str(entry.get("source", "")), card.name, model.hardware.name, model.tp)
+        out.extend(CalibrationSample(*common, "mbu", v) for v in _decode_mbu(entry))
         if entry.get("mfu") is not None:
             out.append(CalibrationSample(*common, "mfu", float(entry["mfu"])))
-        prompt = int(entry.get("prompt_tokens") or 1)
-        output = int(entry.get("output_tokens") or 1)
-        if entry.get("tpot_s") is not None:
-            ideal = model.decode_step_s(prompt + output / 2) - model._allreduce_s(1)
-            spent = float(entry["tpot_s"]) - model._allreduce_s(1)
-            if spent > 0:
-                out.append(CalibrationSample(*common, "mbu", ideal / spent))
         if entry.get("ttft_s") is not None:
+            prompt, _ = _tokens(entry)
             flops_s = model.prefill_flops(prompt) / model._flops_per_s
             spent = float(entry["ttft_s"]) - model._allreduce_s(prompt)
             if spent > 0 and flops_s > card.text_weight_bytes / model._bytes_per_s:
@@ -88,20 +172,225 @@ def samples(entries: tuple[dict[str, Any], ...] | None = None) -> list[Calibrati
     return out
 
 
+def _fit_prefill(entries: list[dict[str, Any]], mbu: float) -> tuple[float, float]:
+    """MFU and TTFT overhead: least squares of log(predicted / measured TTFT)."""
+    timed = [e for e in entries if e.get("ttft_s") is not None]
+    models = [_cost_model(e) for e in timed]
+    peak = [m.tp * m.hardware.peak_flops_for(m.card.dtype) for m in models]
+    bandwidth = [m.tp * m.hardware.memory_bandwidth_bytes_per_s * mbu for m in models]
+    flops = np.array([m.prefill_flops(_tokens(e)[0]) for m, e in zip(models, timed, strict=True)])
+    reads = np.array([m.card.text_weight_bytes / b for m, b in zip(models, bandwidth, strict=True)])
+    fixed = np.array([m._allreduce_s(_tokens(e)[0]) for m, e in zip(models, timed, strict=True)])
+    measured = np.array([float(e["ttft_s"]) for e in timed])
+    peak_arr = np.array(peak)
+    with_overhead = len({(_card(e).name, _tokens(e)[0]) for e in timed}) >= 2
+
+    def predicted(x: np.ndarray) -> np.ndarray:
+        overhead = x[1] if with_overhead else 0.0
+        return np.maximum(flops / (peak_arr * x[0]), reads) + fixed + overhead
+
+    def residual(x: np.ndarray) -> np.ndarray:
+        return np.log(predicted(x) / measured)
+
+    # start from the median implied MFU at zero overhead
+    implied = np.clip(flops / peak_arr / np.maximum(measured - fixed, 1e-9), 1e-3, 1.0)
+    x0 = np.array([float(np.median(implied)), 0.0 if not with_overhead else 0.1 * measured.min()])
+    fit = least_squares(residual, x0, bounds=([1e-3, 0.0], [1.0, float(measured.max())]))
+    return float(fit.x[0]), float(fit.x[1]) if with_overhead else 0.0
+
+
 def calibrate(entries: tuple[dict[str, Any], ...] | None = None) -> Efficiency:
-    """Median MFU and MBU over the measurements (each clipped to (0, 1])."""
-    found = samples(entries)
-    mfu = [min(s.value, 1.0) for s in found if s.quantity == "mfu"]
-    mbu = [min(s.value, 1.0) for s in found if s.quantity == "mbu"]
-    if not mfu or not mbu:
+    """Fit one set of efficiencies on ``entries`` (default: every measurement): median MBU,
+    least-squares MFU and TTFT overhead (see the module docstring)."""
+    chosen = list(entries if entries is not None else serving_measurements())
+    mbu = [min(v, 1.0) for e in chosen for v in _decode_mbu(e)]
+    prefill = [e for e in chosen if e.get("ttft_s") is not None]
+    if not mbu or not prefill:
         raise ValueError(
-            "calibration needs at least one prefill (MFU) and one decode (MBU) "
-            f"measurement; got {len(mfu)} and {len(mbu)}"
+            "calibration needs at least one prefill (TTFT) and one decode (TPOT or MBU) "
+            f"measurement; got {len(prefill)} and {len(mbu)}"
         )
-    return Efficiency(compute=statistics.median(mfu), bandwidth=statistics.median(mbu))
+    bandwidth = statistics.median(mbu)
+    compute, overhead = _fit_prefill(prefill, bandwidth)
+    return Efficiency(compute=compute, bandwidth=bandwidth, ttft_overhead_s=overhead)
+
+
+# -- groups ------------------------------------------------------------------------------
+
+
+@cache
+def calibration_groups() -> dict[str, CalibrationGroup]:
+    text = resources.files("gocfdr_des.compute").joinpath("data", "calibration_groups.yaml")
+    raw = yaml.safe_load(text.read_text("utf-8"))
+    groups = {
+        name: CalibrationGroup(
+            name=name,
+            description=str(g.get("description", "")),
+            family=g.get("family"),
+            stack=g.get("stack"),
+            parent=g.get("parent"),
+            min_samples=int(g.get("min_samples", 2)),
+        )
+        for name, g in raw.items()
+    }
+    for g in groups.values():
+        if g.parent is not None and g.parent not in groups:
+            raise ValueError(f"calibration group {g.name!r} names unknown parent {g.parent!r}")
+    return groups
+
+
+def group_entries(name: str) -> list[dict[str, Any]]:
+    group = calibration_group(name)
+    return [e for e in serving_measurements() if group.selects(e)]
+
+
+def calibration_group(name: str, path: str | None = None) -> CalibrationGroup:
+    groups = calibration_groups()
+    if name not in groups:
+        import difflib
+
+        hint = difflib.get_close_matches(name, list(groups), n=1, cutoff=0.5)
+        tip = f"; did you mean '{hint[0]}'?" if hint else ""
+        raise ScenarioError(
+            f"unknown calibration group {name!r} (known: {', '.join(sorted(groups))}){tip}",
+            path=path,
+        )
+    return groups[name]
+
+
+@cache
+def calibrate_group(name: str) -> GroupCalibration:
+    """The group's efficiencies from its own samples, or, quantity by quantity, its parent's
+    where it has fewer than ``min_samples`` (stated in ``notes``)."""
+    group = calibration_group(name)
+    entries = group_entries(name)
+    mbu = [min(v, 1.0) for e in entries for v in _decode_mbu(e)]
+    prefill = [e for e in entries if e.get("ttft_s") is not None]
+    notes: list[str] = []
+    parent = calibrate_group(group.parent) if group.parent is not None else None
+
+    def short(quantity: str, count: int) -> str:
+        if parent is None:
+            raise ValueError(
+                f"calibration group {name!r} has {count} {quantity} sample(s), fewer than its "
+                f"min_samples {group.min_samples}, and no parent group to fall back to"
+            )
+        notes.append(
+            f"{count} {quantity} sample(s) < min_samples {group.min_samples}: "
+            f"{quantity} taken from parent group {group.parent!r}"
+        )
+        return group.parent  # type: ignore[return-value]
+
+    if len(mbu) >= group.min_samples:
+        bandwidth, bandwidth_from = statistics.median(mbu), name
+    else:
+        bandwidth_from = short("decode", len(mbu))
+        assert parent is not None
+        bandwidth, bandwidth_from = parent.efficiency.bandwidth, parent.bandwidth_from
+    if len(prefill) >= group.min_samples:
+        compute, overhead = _fit_prefill(prefill, bandwidth)
+        compute_from = name
+    else:
+        short("prefill", len(prefill))
+        assert parent is not None
+        compute, overhead = parent.efficiency.compute, parent.efficiency.ttft_overhead_s
+        compute_from = parent.compute_from
+    return GroupCalibration(
+        group=name,
+        efficiency=Efficiency(compute, bandwidth, overhead),
+        decode_samples=len(mbu),
+        prefill_samples=len(prefill),
+        bandwidth_from=bandwidth_from,
+        compute_from=compute_from,
+        notes=tuple(notes),
+    )
+
+
+def group_for(family: str, stack: str | None) -> str:
+    """The group of a model family on a serving stack: the one whose family and stack are
+    exactly those (``stack=None``: the family group)."""
+    for group in calibration_groups().values():
+        if group.family == family and group.stack == stack:
+            return group.name
+    known = sorted({g.stack for g in calibration_groups().values() if g.stack})
+    raise ScenarioError(
+        f"no calibration group for {family} models on stack {stack!r} (stacks with groups: "
+        f"{', '.join(known)})",
+        path="fdr.serving.stack",
+    )
 
 
 @cache
 def calibrated_efficiency() -> Efficiency:
-    """The efficiency factors calibrated on the shipped measurements (the default)."""
-    return calibrate()
+    """The efficiencies of the root group ``all`` (every measurement pooled)."""
+    return calibrate_group("all").efficiency
+
+
+def residuals(name: str) -> list[dict[str, Any]]:
+    """Every sample of group ``name`` with the TTFT/TPOT the group's fit predicts for it."""
+    fit = calibrate_group(name)
+    rows = []
+    for entry in group_entries(name):
+        model = _cost_model(entry, fit.efficiency)
+        prompt, output = _tokens(entry)
+        row: dict[str, Any] = {
+            "group": name,
+            "model": model.card.name,
+            "hardware": model.hardware.name,
+            "gpus": model.tp,
+            "stack": str(entry.get("stack", "")),
+            "family": family_of(entry),
+            "prompt_tokens": prompt,
+            "output_tokens": output,
+        }
+        for quantity, measured, predicted in (
+            ("ttft", entry.get("ttft_s"), model.prefill_s(prompt)),
+            ("tpot", entry.get("tpot_s"), model.decode_step_s(prompt + output / 2)),
+        ):
+            row[f"{quantity}_measured_s"] = None if measured is None else float(measured)
+            row[f"{quantity}_predicted_s"] = predicted
+            row[f"{quantity}_error_percent"] = (
+                None if measured is None else 100 * (predicted / float(measured) - 1)
+            )
+        if entry.get("mbu") is not None:
+            row["mbu_reported"] = float(entry["mbu"])
+        rows.append(row)
+    return rows
+
+
+def calibration_table() -> str:
+    """Every group's efficiencies, their provenance, and every sample's residuals (text)."""
+    lines = []
+    for name, group in calibration_groups().items():
+        fit = calibrate_group(name)
+        eff = fit.efficiency
+        lines.append(
+            f"## {name}: MFU {eff.compute:.3f} (from {fit.compute_from}, "
+            f"{fit.prefill_samples} TTFT samples), MBU {eff.bandwidth:.3f} (from "
+            f"{fit.bandwidth_from}, {fit.decode_samples} decode samples), TTFT overhead "
+            f"{eff.ttft_overhead_s * 1e3:.1f} ms -- {group.description}"
+        )
+        lines.extend(f"   note: {n}" for n in fit.notes)
+        lines.append(
+            f"   {'model':32s} {'hw':14s} tp {'stack':13s} {'P':>5s} {'O':>5s} "
+            f"{'TTFT meas':>10s} {'pred':>9s} {'err%':>7s} {'TPOT meas':>10s} {'pred':>9s} "
+            f"{'err%':>7s}"
+        )
+        for r in residuals(name):
+            lines.append(
+                f"   {r['model']:32s} {r['hardware']:14s} {r['gpus']:2d} {r['stack']:13s} "
+                f"{r['prompt_tokens']:5d} {r['output_tokens']:5d} "
+                f"{_ms(r['ttft_measured_s'])} {_ms(r['ttft_predicted_s'], 9)} "
+                f"{_pct(r['ttft_error_percent'])} {_ms(r['tpot_measured_s'])} "
+                f"{_ms(r['tpot_predicted_s'], 9)} {_pct(r['tpot_error_percent'])}"
+            )
+        lines.append("")
+    return "\n".join(lines)
+
+
+def _ms(value: float | None, width: int = 10) -> str:
+    return f"{'-':>{width}s}" if value is None else f"{value * 1e3:{width}.2f}"
+
+
+def _pct(value: float | None) -> str:
+    return f"{'-':>7s}" if value is None or math.isnan(value) else f"{value:+7.1f}"

@@ -14,7 +14,8 @@ A request of ``P`` prompt tokens (plus image tokens) and ``O`` output tokens tak
 * with tensor parallelism each layer all-reduces its activations twice (Megatron-LM), which
   costs ``2 L (latency + 2 (tp-1)/tp x bytes / link bandwidth)`` per step.
 
-The efficiency factors are calibrated against published serving measurements
+The efficiency factors (and a fixed per-request TTFT overhead) are calibrated per model
+family and serving stack against published serving measurements
 (:mod:`gocfdr_des.compute.calibration`); a measured profile overrides the whole model.
 """
 
@@ -29,16 +30,21 @@ from gocfdr_des.errors import ScenarioError
 
 @dataclass(frozen=True)
 class Efficiency:
-    """Achieved fractions of peak: FLOP/s in prefill (MFU), bytes/s in decode (MBU)."""
+    """Achieved fractions of peak: FLOP/s in prefill (MFU), bytes/s in decode (MBU); and the
+    serving stack's fixed cost per request before the first token (scheduling, tokenisation,
+    the benchmark client's round trip), fitted as the intercept of TTFT over prompt length."""
 
     compute: float
     bandwidth: float
+    ttft_overhead_s: float = 0.0
 
     def __post_init__(self) -> None:
         for name in ("compute", "bandwidth"):
             value = getattr(self, name)
             if not 0 < value <= 1:
                 raise ScenarioError(f"{name} efficiency {value!r} must lie in (0, 1]")
+        if self.ttft_overhead_s < 0:
+            raise ScenarioError(f"TTFT overhead {self.ttft_overhead_s!r} s must be >= 0")
 
 
 @dataclass(frozen=True)
@@ -177,11 +183,16 @@ class InferenceCostModel:
         return flops
 
     def prefill_s(self, prompt_tokens: int, image_tokens: int = 0) -> float:
-        """Time to first token (queueing excluded)."""
+        """Time to first token (queueing excluded): roofline prefill, all-reduces and the
+        stack's fixed per-request overhead."""
         compute_s = self.prefill_flops(prompt_tokens, image_tokens) / self._flops_per_s
         read = self.card.weight_bytes if image_tokens else self.card.text_weight_bytes
         weights_s = read / self._bytes_per_s
-        return max(compute_s, weights_s) + self._allreduce_s(self.batch * prompt_tokens)
+        return (
+            max(compute_s, weights_s)
+            + self._allreduce_s(self.batch * prompt_tokens)
+            + self.efficiency.ttft_overhead_s
+        )
 
     def decode_step_s(self, context_tokens: float, image_tokens: int = 0) -> float:
         """One decode step of the batch at ``context_tokens`` per sequence."""

@@ -13,7 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from gocfdr_des.compute.calibration import calibrated_efficiency
+from gocfdr_des.compute.calibration import calibrate_group, card_family, group_for
 from gocfdr_des.compute.cards import ApiModelCard, ModelCard, hardware_card, model_card
 from gocfdr_des.compute.inference import (
     Efficiency,
@@ -74,10 +74,8 @@ class EdgeServing:
         self.hardware = hardware_card(serving.hardware, path="fdr.serving.hardware")
         self.tokens = TokenCounter(fdr.tokens.chars_per_token, fdr.tokens.tokenizer)
         self.image_size_px = image_size_px
-        if serving.efficiency == "calibrated":
-            self.efficiency = calibrated_efficiency()
-        else:
-            self.efficiency = Efficiency(serving.efficiency.compute, serving.efficiency.bandwidth)
+        #: model -> calibration group its efficiencies come from ("" for explicit numbers)
+        self.groups: dict[str, str] = {}
         for name in serving.tensor_parallel:
             model_card(name, path=f"fdr.serving.tensor_parallel.{name}")
         for name in serving.measured:
@@ -111,11 +109,24 @@ class EdgeServing:
             card,
             self.hardware,
             tp=tp,
-            efficiency=self.efficiency,
+            efficiency=self._efficiency(name, card),
             batch=self.config.batch,
             memory_usable_fraction=self.config.memory_usable_fraction,
             path=path,
         )
+
+    def _efficiency(self, name: str, card: ModelCard) -> Efficiency:
+        """``calibrated``: the group of the model's family on the stack; a group name: that
+        group; else the scenario's numbers."""
+        chosen = self.config.efficiency
+        if isinstance(chosen, str):
+            group = chosen
+            if chosen == "calibrated":
+                group = group_for(card_family(card), self.config.stack)
+            self.groups[name] = group
+            return calibrate_group(group).efficiency
+        self.groups[name] = ""
+        return Efficiency(chosen.compute, chosen.bandwidth, chosen.ttft_overhead_s)
 
     def _check_total_memory(self) -> None:
         need = sum(m.card.weight_bytes for m in self.models.values())

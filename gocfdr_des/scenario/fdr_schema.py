@@ -59,6 +59,9 @@ class MeasuredInference(StrictModel):
 class EfficiencyConfig(StrictModel):
     compute: float = Field(gt=0, le=1, description="achieved / peak FLOP/s in prefill (MFU)")
     bandwidth: float = Field(gt=0, le=1, description="achieved / peak bytes/s in decode (MBU)")
+    ttft_overhead_s: DurationS = Field(
+        0.0, alias="ttft_overhead", ge=0, description="fixed serving cost before the first token"
+    )
 
 
 class ServingConfig(StrictModel):
@@ -67,7 +70,17 @@ class ServingConfig(StrictModel):
     hardware: str = "a100-80gb-sxm"
     gpus: int = Field(4, ge=1, description="GPUs of the edge server, shared with detection")
     batch: int = Field(1, ge=1, description="sequences per decode step the cost is charged at")
-    efficiency: Literal["calibrated"] | EfficiencyConfig = "calibrated"
+    efficiency: str | EfficiencyConfig = Field(
+        "calibrated",
+        description="'calibrated': each model the calibration group of its family (text / "
+        "vision) on `stack`; a group name of compute/data/calibration_groups.yaml: that "
+        "group for every model; or explicit {compute, bandwidth, ttft_overhead}",
+    )
+    stack: str | None = Field(
+        None,
+        description="serving stack the 'calibrated' groups are chosen for (vllm, "
+        "tensorrt-llm); none: the family groups pooled over stacks",
+    )
     memory_usable_fraction: float = Field(0.9, gt=0, le=1)
     tensor_parallel: dict[str, int] = Field(
         default_factory=dict,
@@ -75,6 +88,28 @@ class ServingConfig(StrictModel):
         "power of two that holds the weights)",
     )
     measured: dict[str, MeasuredInference] = Field(default_factory=dict)
+
+    @field_validator("efficiency")
+    @classmethod
+    def _known_group(cls, value: str | EfficiencyConfig) -> str | EfficiencyConfig:
+        if isinstance(value, str) and value != "calibrated":
+            from gocfdr_des.compute.calibration import calibration_groups
+
+            if value not in calibration_groups():
+                known = ", ".join(["calibrated", *sorted(calibration_groups())])
+                raise ValueError(f"unknown calibration group {value!r} (known: {known})")
+        return value
+
+    @field_validator("stack")
+    @classmethod
+    def _known_stack(cls, value: str | None) -> str | None:
+        if value is not None:
+            from gocfdr_des.compute.calibration import calibration_groups
+
+            stacks = sorted({g.stack for g in calibration_groups().values() if g.stack})
+            if value not in stacks:
+                raise ValueError(f"unknown serving stack {value!r} (known: {', '.join(stacks)})")
+        return value
 
     @field_validator("tensor_parallel")
     @classmethod

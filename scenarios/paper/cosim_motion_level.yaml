@@ -3,7 +3,7 @@
 # episodes). A robot-human contact before the stop arrives is a collision (a failed
 # episode); GoC verifies its waypoint proposals in the digital twin, the baselines execute
 # the LLM's first proposal.
-base: fdr_frameworks.yaml
+base: fdr_frameworks.yaml         # serving calibration: fdr_frameworks (calibrated, vLLM groups)
 name: cosim_motion_level
 description: >-
   MuJoCo co-simulation of motion-level faults: success rate, collisions and FDR time per

@@ -3,7 +3,7 @@
 # inference take the FDR model's time (fdr_frameworks.yaml) while the robot keeps moving;
 # recovery motions run in physics. Success: the task's own check (Sec. V-A) and no
 # robot-human contact.
-base: fdr_frameworks.yaml
+base: fdr_frameworks.yaml         # serving calibration: fdr_frameworks (calibrated, vLLM groups)
 name: cosim_task_level
 description: >-
   MuJoCo co-simulation of task-level faults: success rate and FDR time per framework and

@@ -2,7 +2,7 @@
 # verification for motion-level faults. Without the twin one SLM proposal is executed
 # unverified and succeeds with the round success probability; a failure is detected again.
 # Without edge points the full point cloud (960 x 540 points x 12 B) is uplinked.
-base: fdr_frameworks.yaml
+base: fdr_frameworks.yaml         # serving calibration: fdr_frameworks (calibrated, vLLM groups)
 name: fdr_ablation_dt
 description: GoC motion-level recovery with/without edge points and the digital twin.
 fdr: {fault: external_disturbance}

@@ -1,6 +1,6 @@
 # Ablation of Sec. V-E (Fig. ablation c): 2D-SG (Faster R-CNN on the RGB image, image-plane
 # relations) instead of the 3D-SG, task-level faults.
-base: fdr_frameworks.yaml
+base: fdr_frameworks.yaml         # serving calibration: fdr_frameworks (calibrated, vLLM groups)
 name: fdr_ablation_sg
 description: GoC task-level FDR with the 3D-SG against a 2D-SG.
 report: {reference: reference/fdr_ablation_paper.yaml}

@@ -1,6 +1,6 @@
 # Ablation of Sec. V-D (Fig. ablation a): the fine-tuned SLMs (1B task-level, 11B
 # motion-level) against the LLM (Llama-3.2-90B) in the GoC framework, same detection.
-base: fdr_frameworks.yaml
+base: fdr_frameworks.yaml         # serving calibration: fdr_frameworks (calibrated, vLLM groups)
 name: fdr_ablation_slm
 description: GoC with SLM recovery (1B / 11B) against LLM recovery (90B), all tasks.
 report: {reference: reference/fdr_ablation_paper.yaml}

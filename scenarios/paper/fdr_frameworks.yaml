@@ -71,7 +71,12 @@ fdr:
     hardware: a100-80gb-sxm
     gpus: 4
     batch: 1
-    efficiency: calibrated        # median MFU/MBU of compute/data/measurements.yaml
+    # Calibration: each model the group of its family on vLLM (`gocfdr calibration`):
+    # 90B/11B-Vision -> vision-vllm (fitted on Llama-3.2-90B-Vision, 4 x H100, vLLM);
+    # 1B -> text-vllm, which has one decode sample only and so falls back to `text`
+    # (TensorRT-LLM, NIM, gpt-fast, megakernel). The paper does not name its stack.
+    efficiency: calibrated
+    stack: vllm
   tokens: {chars_per_token: 4.0}
   goc:
     offloading: auto              # Algorithm 1 at the point's bandwidth

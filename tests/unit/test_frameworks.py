@@ -112,8 +112,11 @@ def test_spatial_baseline_extracts_keypoints_on_the_ue() -> None:
 
 
 def test_a_fault_just_after_a_1_hz_capture_waits_about_one_second() -> None:
+    # a check shorter than the 1 s period (the vLLM-calibrated 90B check on 4 x A100 takes
+    # longer, so the UE skips a capture): the wait is then to the next capture
     spec = _spec(
         "fdr.framework=textual_constraint",
+        "fdr.serving.efficiency={compute: 0.44, bandwidth: 0.61}",
         "camera.first_capture=0 s",
         "simulation.fault_time=5.001 s",
         "fdr.textual_constraint.detection_probability.task=1",

@@ -6,8 +6,19 @@ import dataclasses
 
 import pytest
 
-from gocfdr_des.compute.calibration import calibrate, calibrated_efficiency, samples
-from gocfdr_des.compute.cards import hardware_card, local_model_card, model_card
+from gocfdr_des.compute.calibration import (
+    calibrate,
+    calibrate_group,
+    calibrated_efficiency,
+    family_of,
+    samples,
+)
+from gocfdr_des.compute.cards import (
+    hardware_card,
+    local_model_card,
+    model_card,
+    serving_measurements,
+)
 from gocfdr_des.compute.inference import Efficiency, InferenceCostModel, vision_tokens
 from gocfdr_des.compute.tokens import TokenCounter
 from gocfdr_des.errors import ScenarioError
@@ -107,13 +118,15 @@ def test_unknown_names_get_a_did_you_mean_hint() -> None:
         hardware_card("a100-80gb")
 
 
-def test_calibration_reproduces_its_measurements_within_a_factor() -> None:
-    efficiency = calibrated_efficiency()
+def test_text_calibration_reproduces_its_measurements_within_a_factor() -> None:
+    efficiency = calibrate_group("text").efficiency
     assert 0.2 < efficiency.compute < 0.9 and 0.3 < efficiency.bandwidth < 0.9
-    # every MBU/MFU sample lies within a factor 2.5 of the median: the model's shape fits
-    for sample in samples():
-        reference = efficiency.bandwidth if sample.quantity == "mbu" else efficiency.compute
-        assert reference / 2.5 < sample.value < reference * 2.5, sample
+    assert 0 < calibrated_efficiency().compute < 1
+    # every text MBU sample lies within a factor 2.5 of the text median: the shape fits
+    text = tuple(e for e in serving_measurements() if family_of(e) == "text")
+    for sample in samples(text):
+        if sample.quantity == "mbu":
+            assert efficiency.bandwidth / 2.5 < sample.value < efficiency.bandwidth * 2.5, sample
     # calibrating on one measurement recovers that measurement's efficiency exactly
     one = {
         "model": "llama-2-7b",

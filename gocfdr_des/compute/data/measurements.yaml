@@ -22,7 +22,12 @@
 #   ttft_s       time to first token (null if not reported)
 #   tpot_s       time per output token after the first (null if not reported)
 #   mbu / mfu    a reported utilisation instead of (or besides) times
-#   framework, source (title + URL + date)
+#   framework  the serving software in words
+#   stack      the serving stack as a calibration key: tensorrt-llm, vllm,
+#              gpt-fast, megakernel (calibration_groups.yaml groups by it)
+#   source     title + URL + date
+#   family     (optional) text / vision; default: vision if the model card
+#              has an image encoder, else text
 #   derived      our own arithmetic check (not a published number): FLOPs per
 #                prefill = 2 x (matmul params) x prompt + 2 x layers x prompt^2
 #                x heads x head_dim (causal attention); bytes per decode step =
@@ -49,6 +54,7 @@
   ttft_s: 0.133
   tpot_s: null
   framework: TensorRT-LLM v0.5
+  stack: tensorrt-llm
   hardware_note: the table says only "A100 GPUs (FP16)"; the 80GB SXM4 variant is assumed (prefill is compute bound, and 40GB/80GB have the same peak FLOP/s)
   source: >-
     "Performance of TensorRT-LLM", Low Latency section, A100 GPUs (FP16),
@@ -77,6 +83,7 @@
   ttft_s: 0.016
   tpot_s: null
   framework: TensorRT-LLM v0.5
+  stack: tensorrt-llm
   hardware_note: A100 variant not stated (80GB SXM4 assumed)
   source: >-
     As above: github.com/NVIDIA/TensorRT-LLM docs/source/performance.md,
@@ -104,6 +111,7 @@
   ttft_s: 0.377
   tpot_s: null
   framework: TensorRT-LLM v0.5
+  stack: tensorrt-llm
   hardware_note: A100 variant not stated (80GB SXM4 assumed; 70B fp16 does not fit 4 x 40GB with KV cache comfortably)
   source: >-
     github.com/NVIDIA/TensorRT-LLM docs/source/performance.md, Low Latency,
@@ -132,6 +140,7 @@
   ttft_s: 0.036
   tpot_s: null
   framework: TensorRT-LLM v0.5
+  stack: tensorrt-llm
   source: >-
     github.com/NVIDIA/TensorRT-LLM docs/source/performance.md, Low Latency,
     H100 GPUs (FP8), LLaMA 7B, TP 1, batch 1, input 2048 -> 36 ms (input 128
@@ -156,6 +165,7 @@
   ttft_s: 0.109
   tpot_s: null
   framework: TensorRT-LLM v0.5
+  stack: tensorrt-llm
   source: >-
     github.com/NVIDIA/TensorRT-LLM docs/source/performance.md, Low Latency,
     H100 GPUs (FP8), LLaMA 70B, TP 4, batch 1, input 2048 -> 109 ms (input
@@ -183,6 +193,7 @@
   tpot_s: 0.009533
   reported_bandwidth_bytes_per_s: 1.39731e+12
   framework: gpt-fast (PyTorch, torch.compile)
+  stack: gpt-fast
   hardware_note: GPUs power-limited to 330 W (stock 400 W); gpt-fast says reachable peak is then about 1.7e+12 B/s
   source: >-
     pytorch-labs/gpt-fast README, Benchmarks table (github.com/pytorch-labs/gpt-fast,
@@ -212,6 +223,7 @@
   tpot_s: 0.003045
   reported_bandwidth_bytes_per_s: 7.041e+11
   framework: gpt-fast (PyTorch, torch.compile, tensor parallel)
+  stack: gpt-fast
   hardware_note: 330 W power limit; hybrid cube-mesh NVLink topology
   source: >-
     pytorch-labs/gpt-fast README, Tensor Parallelism table: Llama-2-7B on 8
@@ -241,6 +253,7 @@
   tpot_s: 0.046904
   reported_bandwidth_bytes_per_s: 1.48187e+12
   framework: gpt-fast (PyTorch, torch.compile, tensor parallel)
+  stack: gpt-fast
   hardware_note: 330 W power limit
   source: >-
     pytorch-labs/gpt-fast README, Tensor Parallelism table: Llama-2-70B on 2
@@ -266,6 +279,7 @@
   tpot_s: 0.016
   reported_bandwidth_bytes_per_s: 1.13529e+12
   framework: gpt-fast (PyTorch, torch.compile, tensor parallel)
+  stack: gpt-fast
   hardware_note: 330 W power limit
   source: >-
     pytorch-labs/gpt-fast README, Tensor Parallelism table: Llama-2-70B on 8
@@ -293,6 +307,7 @@
   ttft_s: 0.40677
   tpot_s: 0.01858
   framework: NVIDIA NIM 1.8.0 (TensorRT-LLM), fp8 TP2 profile
+  stack: tensorrt-llm
   hardware_note: page says "2 x H100 80G"; SXM variant assumed
   source: >-
     NVIDIA NIM for LLMs benchmarking guide, "Performance", Llama-3.3-70b-instruct
@@ -326,6 +341,7 @@
   ttft_s: 0.04777
   tpot_s: 0.01891
   framework: NVIDIA NIM 1.8.0 (TensorRT-LLM), fp8 TP2 profile
+  stack: tensorrt-llm
   hardware_note: page says 2 x H100 80G; SXM variant assumed
   source: >-
     Same NIM page: Llama-3.3-70b-instruct, Version 1.8.0, 2 x H100 80G, fp8
@@ -346,6 +362,7 @@
   tpot_s: null
   mbu: 0.78
   framework: Hazy Research low-latency megakernel (ThunderKittens); SGLang and vLLM for comparison
+  stack: megakernel
   source: >-
     "Look Ma, No Bubbles! Designing a Low-Latency Megakernel for Llama-1B",
     Hazy Research (Stanford), hazyresearch.stanford.edu/blog/2025-05-27-no-bubbles,
@@ -359,3 +376,149 @@
     most 0.50"), vLLM about 0.78/2.5 = 0.31 -- use these (not 0.78) for a
     vLLM-like deployment of a 1B model; kernel-launch overhead, not bandwidth,
     dominates at this size.
+
+# --- vLLM, Llama-3.2-90B-Vision-Instruct on 4 x H100, concurrency 1 -----------
+# One benchmark sweep (text-to-text prompts, no image), six rows: the vision
+# model family on the vLLM stack. TTFT grows linearly with the prompt from an
+# intercept of about 50 ms (per-request serving overhead); TPOT is flat.
+
+- model: llama-3.2-90b-vision-instruct
+  dtype: bf16
+  hardware: h100-80gb-sxm
+  gpus: 4
+  batch: 1
+  prompt_tokens: 128
+  output_tokens: 128
+  ttft_s: 0.1055
+  tpot_s: 0.0460
+  requests: 8
+  framework: vLLM (OpenAI-compatible server, benchmark_serving-style sweep), TP 4
+  stack: vllm
+  hardware_note: the issue says "4xH100s"; the SXM5 80 GB variant and bf16 weights (the model's torch_dtype) are assumed
+  source: >-
+    "GPU Reference scores for Llama 3.2 90B Vision", tenstorrent/tt-inference-server
+    issue 379 (github.com/tenstorrent/tt-inference-server/issues/379), comment of
+    2025-07-14, "Performance Benchmark Sweeps for Llama-3.2-90B-Vision-Instruct on
+    4xH100s", text-to-text: ISL 128, OSL 128, concurrency 1, 8 requests: TTFT
+    105.5 ms, TPOT 46.0 ms.
+
+- model: llama-3.2-90b-vision-instruct
+  dtype: bf16
+  hardware: h100-80gb-sxm
+  gpus: 4
+  batch: 1
+  prompt_tokens: 128
+  output_tokens: 1024
+  ttft_s: 0.1060
+  tpot_s: 0.0459
+  requests: 4
+  framework: vLLM (OpenAI-compatible server, benchmark_serving-style sweep), TP 4
+  stack: vllm
+  hardware_note: the issue says "4xH100s"; the SXM5 80 GB variant and bf16 weights (the model's torch_dtype) are assumed
+  source: >-
+    "GPU Reference scores for Llama 3.2 90B Vision", tenstorrent/tt-inference-server
+    issue 379 (github.com/tenstorrent/tt-inference-server/issues/379), comment of
+    2025-07-14, "Performance Benchmark Sweeps for Llama-3.2-90B-Vision-Instruct on
+    4xH100s", text-to-text: ISL 128, OSL 1024, concurrency 1, 4 requests: TTFT
+    106.0 ms, TPOT 45.9 ms.
+
+- model: llama-3.2-90b-vision-instruct
+  dtype: bf16
+  hardware: h100-80gb-sxm
+  gpus: 4
+  batch: 1
+  prompt_tokens: 1024
+  output_tokens: 128
+  ttft_s: 0.5001
+  tpot_s: 0.0459
+  requests: 4
+  framework: vLLM (OpenAI-compatible server, benchmark_serving-style sweep), TP 4
+  stack: vllm
+  hardware_note: the issue says "4xH100s"; the SXM5 80 GB variant and bf16 weights (the model's torch_dtype) are assumed
+  source: >-
+    "GPU Reference scores for Llama 3.2 90B Vision", tenstorrent/tt-inference-server
+    issue 379 (github.com/tenstorrent/tt-inference-server/issues/379), comment of
+    2025-07-14, "Performance Benchmark Sweeps for Llama-3.2-90B-Vision-Instruct on
+    4xH100s", text-to-text: ISL 1024, OSL 128, concurrency 1, 4 requests: TTFT
+    500.1 ms, TPOT 45.9 ms.
+
+- model: llama-3.2-90b-vision-instruct
+  dtype: bf16
+  hardware: h100-80gb-sxm
+  gpus: 4
+  batch: 1
+  prompt_tokens: 2048
+  output_tokens: 128
+  ttft_s: 0.9456
+  tpot_s: 0.0460
+  requests: 4
+  framework: vLLM (OpenAI-compatible server, benchmark_serving-style sweep), TP 4
+  stack: vllm
+  hardware_note: the issue says "4xH100s"; the SXM5 80 GB variant and bf16 weights (the model's torch_dtype) are assumed
+  source: >-
+    "GPU Reference scores for Llama 3.2 90B Vision", tenstorrent/tt-inference-server
+    issue 379 (github.com/tenstorrent/tt-inference-server/issues/379), comment of
+    2025-07-14, "Performance Benchmark Sweeps for Llama-3.2-90B-Vision-Instruct on
+    4xH100s", text-to-text: ISL 2048, OSL 128, concurrency 1, 4 requests: TTFT
+    945.6 ms, TPOT 46.0 ms.
+
+- model: llama-3.2-90b-vision-instruct
+  dtype: bf16
+  hardware: h100-80gb-sxm
+  gpus: 4
+  batch: 1
+  prompt_tokens: 3072
+  output_tokens: 128
+  ttft_s: 1.3974
+  tpot_s: 0.0462
+  requests: 4
+  framework: vLLM (OpenAI-compatible server, benchmark_serving-style sweep), TP 4
+  stack: vllm
+  hardware_note: the issue says "4xH100s"; the SXM5 80 GB variant and bf16 weights (the model's torch_dtype) are assumed
+  source: >-
+    "GPU Reference scores for Llama 3.2 90B Vision", tenstorrent/tt-inference-server
+    issue 379 (github.com/tenstorrent/tt-inference-server/issues/379), comment of
+    2025-07-14, "Performance Benchmark Sweeps for Llama-3.2-90B-Vision-Instruct on
+    4xH100s", text-to-text: ISL 3072, OSL 128, concurrency 1, 4 requests: TTFT
+    1397.4 ms, TPOT 46.2 ms.
+
+- model: llama-3.2-90b-vision-instruct
+  dtype: bf16
+  hardware: h100-80gb-sxm
+  gpus: 4
+  batch: 1
+  prompt_tokens: 4096
+  output_tokens: 128
+  ttft_s: 1.8428
+  tpot_s: 0.0463
+  requests: 2
+  framework: vLLM (OpenAI-compatible server, benchmark_serving-style sweep), TP 4
+  stack: vllm
+  hardware_note: the issue says "4xH100s"; the SXM5 80 GB variant and bf16 weights (the model's torch_dtype) are assumed
+  source: >-
+    "GPU Reference scores for Llama 3.2 90B Vision", tenstorrent/tt-inference-server
+    issue 379 (github.com/tenstorrent/tt-inference-server/issues/379), comment of
+    2025-07-14, "Performance Benchmark Sweeps for Llama-3.2-90B-Vision-Instruct on
+    4xH100s", text-to-text: ISL 4096, OSL 128, concurrency 1, 2 requests: TTFT
+    1842.8 ms, TPOT 46.3 ms.
+
+# --- vLLM, Llama-3.2-1B on H100: an implied MBU (derived, not a timing) -------
+
+- model: llama-3.2-1b-instruct
+  dtype: bf16
+  hardware: h100-80gb-sxm
+  gpus: 1
+  batch: 1
+  prompt_tokens: 32
+  output_tokens: 128
+  ttft_s: null
+  tpot_s: null
+  mbu: 0.31
+  framework: vLLM (as the comparison engine of the Hazy Research megakernel post)
+  stack: vllm
+  source: >-
+    Derived from "Look Ma, No Bubbles! Designing a Low-Latency Megakernel for
+    Llama-1B", Hazy Research, hazyresearch.stanford.edu/blog/2025-05-27-no-bubbles,
+    2025-05-27: the megakernel reaches 78 % of H100 memory bandwidth and is
+    "2.5x faster than vLLM" on the same single-sequence Llama-3.2-1B decode.
+  derived: mbu 0.78 / 2.5 = 0.31 (our arithmetic; the post gives the ratio, not vLLM's MBU)

@@ -127,6 +127,7 @@ def _call_rows(plan: FrameworkPlan, base: dict[str, Any]) -> list[dict[str, Any]
                 "role": role,
                 "round": k,
                 "model": cost.call.model,
+                "calibration": plan.serving.groups.get(cost.call.model, ""),
                 "gpus": cost.gpus,
                 "prompt_tokens": cost.prompt_tokens,
                 "output_tokens": cost.output_tokens,

@@ -107,17 +107,19 @@ def calls_markdown(calls: pd.DataFrame) -> str:
     )
     unique = unique[unique["round"] == 0]
     lines = [
-        "| framework | variant | level | request | model | GPUs | prompt tok | image tok | "
-        "output tok | TTFT (ms) | TPOT (ms) | total (s) |",
-        "|---|---|---|---|---|---|---|---|---|---|---|---|",
+        "| framework | variant | level | request | model | calibration | GPUs | prompt tok | "
+        "image tok | output tok | TTFT (ms) | TPOT (ms) | total (s) |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for _, c in unique.sort_values(["framework", "level", "role"]).iterrows():
         variant = c.get("variant") if isinstance(c.get("variant"), str) else ""
         ttft = "-" if pd.isna(c.get("ttft_s")) else f"{c['ttft_s'] * 1e3:.1f}"
         tpot = "-" if pd.isna(c.get("tpot_s")) else f"{c['tpot_s'] * 1e3:.2f}"
+        group = c.get("calibration")
+        group = f"`{group}`" if isinstance(group, str) and group else "-"
         lines.append(
             f"| {c['framework']} | {variant} | {c['level']} | {c['role']} | {c['model']} | "
-            f"{int(c['gpus'])} | {int(c['prompt_tokens'])} | {int(c['image_tokens'])} | "
+            f"{group} | {int(c['gpus'])} | {int(c['prompt_tokens'])} | {int(c['image_tokens'])} | "
             f"{int(c['output_tokens'])} | {ttft} | {tpot} | {c['mean_s']:.3f} |"
         )
     return "\n".join(lines) + "\n"
@@ -129,7 +131,11 @@ def _assumptions(spec: dict[str, Any]) -> str:
     goc, text, spatial = fdr["goc"], fdr["textual_constraint"], fdr["spatial_constraint"]
     lines = [
         f"- Edge: {serving['gpus']} x `{serving['hardware']}`, batch {serving['batch']}, "
-        f"efficiency `{serving['efficiency']}` (roofline model, `gocfdr_des/compute/`).",
+        f"efficiency `{serving['efficiency']}`"
+        + (f" on stack `{serving['stack']}`" if serving.get("stack") else "")
+        + " (roofline model, `gocfdr_des/compute/`; `calibrated`: each model the "
+        "calibration group of its family on the stack, see the calibration column below "
+        "and `gocfdr calibration` for the groups' fits and residuals).",
         f"- Tokens: {fdr['tokens']['chars_per_token']} characters per token"
         + (
             f", tokenizer `{fdr['tokens']['tokenizer']}`"
