@@ -117,16 +117,26 @@ class EdgeServing:
 
     def _efficiency(self, name: str, card: ModelCard) -> Efficiency:
         """``calibrated``: the group of the model's family on the stack; a group name: that
-        group; else the scenario's numbers."""
+        group; else the scenario's numbers; times the family's ``efficiency_scale``."""
         chosen = self.config.efficiency
+        family = card_family(card)
         if isinstance(chosen, str):
             group = chosen
             if chosen == "calibrated":
-                group = group_for(card_family(card), self.config.stack)
+                group = group_for(family, self.config.stack)
             self.groups[name] = group
-            return calibrate_group(group).efficiency
-        self.groups[name] = ""
-        return Efficiency(chosen.compute, chosen.bandwidth, chosen.ttft_overhead_s)
+            base = calibrate_group(group).efficiency
+        else:
+            self.groups[name] = ""
+            base = Efficiency(chosen.compute, chosen.bandwidth, chosen.ttft_overhead_s)
+        scale = getattr(self.config.efficiency_scale, family)
+        if (scale.compute, scale.bandwidth, scale.ttft_overhead) == (1.0, 1.0, 1.0):
+            return base
+        return Efficiency(
+            min(base.compute * scale.compute, 1.0),
+            min(base.bandwidth * scale.bandwidth, 1.0),
+            base.ttft_overhead_s * scale.ttft_overhead,
+        )
 
     def _check_total_memory(self) -> None:
         need = sum(m.card.weight_bytes for m in self.models.values())

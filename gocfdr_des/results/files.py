@@ -47,3 +47,15 @@ COSIM_SUMMARY_CSV = "cosim_summary.csv"
 COSIM_STAGES_CSV = "cosim_stages.csv"
 COSIM_PNG = "cosim_success_fdr.png"
 MEDIA_DIR = "media"
+
+# sensitivity (a scenario with a ``sensitivity:`` section)
+SENSITIVITY_CSV = "sensitivity.csv"
+SENSITIVITY_OUTPUTS_CSV = "sensitivity_outputs.csv"
+SENSITIVITY_EVALUATIONS_CSV = "sensitivity_evaluations.csv"
+SENSITIVITY_INPUTS_CSV = "sensitivity_inputs.csv"
+SENSITIVITY_JSON = "sensitivity.json"
+
+
+def tornado_png(index: int) -> str:
+    """The tornado plot of the ``index``-th output (in ``sensitivity_outputs.csv`` order)."""
+    return f"tornado_{index:02d}.png"

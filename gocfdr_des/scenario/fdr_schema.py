@@ -64,6 +64,20 @@ class EfficiencyConfig(StrictModel):
     )
 
 
+class ScaleFactors(StrictModel):
+    compute: float = Field(1.0, gt=0, description="multiplies MFU (clipped to 1)")
+    bandwidth: float = Field(1.0, gt=0, description="multiplies MBU (clipped to 1)")
+    ttft_overhead: float = Field(1.0, ge=0, description="multiplies the TTFT overhead")
+
+
+class EfficiencyScale(StrictModel):
+    """Factors on the efficiencies per model family (calibration uncertainty, for
+    sensitivity analyses; 1 = as calibrated or given)."""
+
+    text: ScaleFactors = ScaleFactors()
+    vision: ScaleFactors = ScaleFactors()
+
+
 class ServingConfig(StrictModel):
     """Edge language-model serving: accelerators, parallelism, batch, efficiency."""
 
@@ -81,6 +95,7 @@ class ServingConfig(StrictModel):
         description="serving stack the 'calibrated' groups are chosen for (vllm, "
         "tensorrt-llm); none: the family groups pooled over stacks",
     )
+    efficiency_scale: EfficiencyScale = EfficiencyScale()
     memory_usable_fraction: float = Field(0.9, gt=0, le=1)
     tensor_parallel: dict[str, int] = Field(
         default_factory=dict,

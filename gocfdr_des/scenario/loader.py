@@ -394,6 +394,14 @@ def load_scenario(
             sweep[kind] = {**(sweep.get(kind) or {}), swept: value}
             continue
         set_dotted(raw, key, value, path=f"--set {key}")
+    return scenario_from_raw(raw, path, tuple(overrides or ()), limits=limits)
+
+
+def scenario_from_raw(
+    raw: dict[str, Any], path: Path, overrides: tuple[str, ...] = (), *, limits: bool = True
+) -> Scenario:
+    """Validate and expand already-merged scenario data as if read from ``path`` (the
+    sensitivity runner evaluates modified copies of a scenario's data this way)."""
     base_dir = path.resolve().parent
     spec = validate_spec(raw, base_dir=base_dir, source=str(path))
     base = {k: v for k, v in raw.items() if k != "sweep"}
@@ -422,4 +430,4 @@ def load_scenario(
             check_total(estimates)
         except ScenarioError as exc:
             raise ScenarioError(str(exc), source=str(path)) from None
-    return Scenario(spec, tuple(points), str(path), base_dir, raw, tuple(overrides or ()))
+    return Scenario(spec, tuple(points), str(path), base_dir, raw, overrides)

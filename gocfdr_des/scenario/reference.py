@@ -24,10 +24,32 @@ class ReferenceCell(StrictModel):
     latency_ms: float | None = None
     below_ms: float | None = None
 
+    @property
+    def name(self) -> str:
+        """The cell's name as an output of sensitivity analyses and in CLAIMS.md."""
+        return f"Table II {self.stage} latency, {self.scheme}, {self.bandwidth_hz / 1e6:g} MHz"
+
+    @property
+    def paper_value(self) -> float | None:
+        return self.latency_ms
+
 
 class ReferenceThresholds(StrictModel):
     B1_hz: FrequencyHz | None = Field(None, alias="B1")
     B2_hz: FrequencyHz | None = Field(None, alias="B2")
+
+    def named(self) -> dict[str, float]:
+        """Output name -> published value in MHz, for the thresholds given."""
+        return {
+            threshold_name(k): v / 1e6
+            for k, v in (("B1", self.B1_hz), ("B2", self.B2_hz))
+            if v is not None
+        }
+
+
+def threshold_name(which: str) -> str:
+    """``B1`` -> the threshold's name as an output and in CLAIMS.md (value in MHz)."""
+    return f"offloading threshold {which} (MHz)"
 
 
 class ReferenceComparison(StrictModel):
@@ -68,6 +90,13 @@ class Reference(StrictModel):
     thresholds: ReferenceThresholds = ReferenceThresholds()
     comparisons: list[ReferenceComparison] = Field(default_factory=list)
     success_claims: list[SuccessClaim] = Field(default_factory=list)
+
+    def numeric_outputs(self) -> dict[str, float | None]:
+        """Every numeric entry by output name -> its published value (None for a bound)."""
+        out: dict[str, float | None] = {c.name: c.paper_value for c in self.cells}
+        out.update(self.thresholds.named())
+        out.update({c.name: c.paper_percent for c in self.comparisons})
+        return out
 
 
 def load_reference(path: Path) -> Reference:

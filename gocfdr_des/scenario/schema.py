@@ -29,6 +29,7 @@ from gocfdr_des.scenario.quantities import (
     PsdDbmPerHz,
     RatioDb,
 )
+from gocfdr_des.scenario.sensitivity_schema import SensitivityConfig, check_inputs
 from gocfdr_des.vocabulary import DEVICE_STAGES, SCHEME_IDS, SchemeId, required_stages
 
 
@@ -446,11 +447,24 @@ class ScenarioSpec(StrictModel):
     sweep: SweepConfig = SweepConfig()
     fdr: FdrConfig | None = None
     cosim: CosimConfig | None = None
+    sensitivity: SensitivityConfig | None = Field(
+        None, description="uncertain inputs and outputs of a sensitivity analysis"
+    )
 
     @model_validator(mode="after")
     def _cosim_needs_fdr(self) -> ScenarioSpec:
         if self.cosim is not None and self.fdr is None:
             raise ValueError("a 'cosim' section needs an 'fdr' section (framework, task)")
+        return self
+
+    @model_validator(mode="after")
+    def _sensitivity_inputs(self) -> ScenarioSpec:
+        if self.sensitivity is not None:
+            if self.cosim is not None:
+                raise ValueError(
+                    "sensitivity: analyses run on fdr and latency scenarios, not cosim"
+                )
+            check_inputs(self.sensitivity, self.model_dump(by_alias=True, mode="json"))
         return self
 
     @field_validator("schemes")

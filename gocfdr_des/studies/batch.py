@@ -21,7 +21,7 @@ from gocfdr_des.studies.registry import STUDY_KINDS, kind_of
 #: how much one replication of one point costs, relative to the latency kind (measured
 #: order of magnitude on 2 cores: a DES replication ~ms, an FDR replication ~10 ms, a
 #: MuJoCo episode ~seconds)
-KIND_UNIT_COST = {"latency": 1, "fdr": 10, "cosim": 1000}
+KIND_UNIT_COST = {"latency": 1, "fdr": 10, "sensitivity": 10, "cosim": 1000}
 
 
 def planned_order(scenarios: Sequence[Scenario]) -> list[Scenario]:
@@ -33,6 +33,14 @@ def planned_order(scenarios: Sequence[Scenario]) -> list[Scenario]:
 def units_of(scenario: Scenario) -> int:
     """Cost units of a scenario: points x replications x its kind's unit cost."""
     kind = kind_of(scenario.spec).name
+    config = scenario.spec.sensitivity
+    if config is not None:  # evaluations x (points x reduced replications, or a closed form)
+        k = len(config.inputs)
+        design = config.morris.trajectories * (k + 1)
+        if config.method == "sobol":
+            design = config.sobol.samples * (k + 2)
+        per = len(scenario.points) * config.replications * KIND_UNIT_COST["fdr"]
+        return (1 + 2 * k + design) * (per if scenario.spec.fdr is not None else 1)
     return len(scenario.points) * scenario.spec.replications.count * KIND_UNIT_COST[kind]
 
 

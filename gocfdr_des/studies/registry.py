@@ -16,10 +16,12 @@ from gocfdr_des.studies.cosim.kind import KIND as COSIM
 from gocfdr_des.studies.fdr.kind import KIND as FDR
 from gocfdr_des.studies.kind import StudyKind
 from gocfdr_des.studies.latency.kind import KIND as LATENCY
+from gocfdr_des.studies.sensitivity.kind import KIND as SENSITIVITY
 
 STUDY_KINDS: dict[str, StudyKind] = {
     "latency": LATENCY,
     "fdr": FDR,
+    "sensitivity": SENSITIVITY,
     "cosim": COSIM,
 }
 DEFAULT_KIND = "latency"  # what a run directory whose manifest names no kind is

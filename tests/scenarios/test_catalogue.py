@@ -21,6 +21,8 @@ PER_REPLICATION = {
 
 
 def _kind(scenario) -> str:
+    if scenario.spec.sensitivity is not None:
+        return "sensitivity"
     if scenario.spec.fdr is None:
         return "latency"
     return "cosim" if scenario.spec.cosim is not None else "fdr"
@@ -44,6 +46,9 @@ def _first_replications(table: pd.DataFrame, count: int) -> pd.DataFrame:
 def test_shipped_scenario_reproduces_its_committed_report(path, tmp_path) -> None:
     scenario = load_scenario(path)
     kind = _kind(scenario)
+    if kind == "sensitivity":
+        _check_sensitivity(scenario, path)
+        return
     limit = 1 if kind == "cosim" else 4  # MuJoCo episodes cost seconds each
     cap = [] if scenario.spec.replications.count <= limit else [f"replications.count={limit}"]
     if kind == "cosim" and scenario.name != "cosim_task_level":
@@ -67,3 +72,20 @@ def test_shipped_scenario_reproduces_its_committed_report(path, tmp_path) -> Non
     pd.testing.assert_frame_equal(
         fresh.reset_index(drop=True), expected.reset_index(drop=True), check_exact=True
     )
+
+
+def _check_sensitivity(scenario, path) -> None:
+    """A sensitivity analysis costs minutes in full: re-evaluate its nominal and first two
+    tornado evaluations and compare them with the committed evaluations table."""
+    from gocfdr_des.studies.sensitivity.kind import tasks
+    from gocfdr_des.studies.sensitivity.outputs import evaluate
+
+    found = tasks(scenario, None)
+    assert found[0].payload.phase == "nominal" and found[1].payload.phase == "tornado"
+    fresh = pd.concat([evaluate(t.payload) for t in found[:3]], ignore_index=True)
+    committed = REPO / "reports" / path.parent.name / path.stem / "sensitivity_evaluations.csv"
+    assert committed.is_file(), f"{path} has no committed report: make reports"
+    expected = pd.read_csv(committed).set_index("evaluation")
+    for _, row in fresh.iterrows():
+        value = expected.loc[row["evaluation"], row["output"]]
+        assert row["value"] == pytest.approx(value, rel=1e-9, nan_ok=True), row.to_dict()

@@ -16,7 +16,7 @@ SCENARIOS = Path(__file__).resolve().parents[2] / "scenarios"
 
 
 def test_registry_names_every_kind() -> None:
-    assert list(STUDY_KINDS) == ["latency", "fdr", "cosim"]
+    assert list(STUDY_KINDS) == ["latency", "fdr", "sensitivity", "cosim"]
     assert all(kind.name == name for name, kind in STUDY_KINDS.items())
 
 
@@ -27,6 +27,8 @@ def test_registry_names_every_kind() -> None:
         ("examples/online_step.yaml", "latency"),
         ("paper/fdr_ablation_sg.yaml", "fdr"),
         ("paper/cosim_task_level.yaml", "cosim"),
+        ("paper/sensitivity_fdr_frameworks.yaml", "sensitivity"),
+        ("paper/sensitivity_table2_rgbd.yaml", "sensitivity"),
     ],
 )
 def test_kind_of_scenario(path: str, expected: str) -> None:
@@ -56,5 +58,5 @@ def test_the_report_batch_runs_the_fast_tables_first_and_the_cosimulation_last()
 
     scenarios = [load_scenario(p) for p in shipped_scenarios() if p.parent.name != "bench"]
     kinds = [kind_of(s.spec).name for s in planned_order(scenarios)]
-    assert kinds == sorted(kinds, key=["latency", "fdr", "cosim"].index)
+    assert kinds == sorted(kinds, key=["latency", "fdr", "sensitivity", "cosim"].index)
     assert kinds[0] == "latency" and kinds[-1] == "cosim"

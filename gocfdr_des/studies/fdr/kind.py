@@ -28,8 +28,8 @@ from gocfdr_des.studies.sweep import PointPayload
 
 
 def matches(spec: ScenarioSpec) -> bool:
-    """A scenario with an ``fdr`` section and no ``cosim`` section."""
-    return spec.fdr is not None and spec.cosim is None
+    """A scenario with an ``fdr`` section and no ``cosim`` or ``sensitivity`` section."""
+    return spec.fdr is not None and spec.cosim is None and spec.sensitivity is None
 
 
 def tasks(scenario: Scenario, out_dir: Path | None) -> list[Task]:

@@ -47,8 +47,8 @@ class RunResult:
 
 
 def matches(spec: ScenarioSpec) -> bool:
-    """A scenario without an ``fdr`` section is a latency sweep."""
-    return spec.fdr is None
+    """A scenario without an ``fdr`` (or ``sensitivity``) section is a latency sweep."""
+    return spec.fdr is None and spec.sensitivity is None
 
 
 def tasks(scenario: Scenario, out_dir: Path | None) -> list[Task]:

@@ -1,0 +1,1 @@
+"""Sensitivity analyses of a scenario's outputs to its uncertain inputs."""

@@ -1,0 +1,109 @@
+"""Sensitivity analyses: the block's validation, the designs, closed-form tornado swings,
+the crossing search, determinism and common random numbers."""
+
+from __future__ import annotations
+
+import pandas as pd
+import pytest
+
+from gocfdr_des import load_scenario, run
+from gocfdr_des.errors import ScenarioError
+from gocfdr_des.studies.sensitivity.analysis import crossing
+from gocfdr_des.studies.sensitivity.kind import tasks
+from gocfdr_des.studies.sensitivity.outputs import evaluate
+
+from helpers import PAPER
+
+TABLE2 = PAPER / "sensitivity_table2_rgbd.yaml"
+FDR = PAPER / "sensitivity_fdr_frameworks.yaml"
+# a small analysis of table2: two UE stage costs and one edge cost, 2 Morris trajectories
+SMALL = [
+    "sensitivity.inputs={hardware.ue.stages.sg_extraction: {low: 70 ms, high: 110 ms}, "
+    "hardware.ue.stages.segmentation: {low: 20 ms, high: 40 ms}, "
+    "hardware.edge.stages.sg_extraction: {low: 25 ms, high: 40 ms}}",
+    "sensitivity.morris.trajectories=2",
+    'sensitivity.outputs=["Table II end_to_end latency, local_task, 1 MHz", '
+    '"Table II end_to_end latency, edge, 24 MHz", "offloading threshold B1 (MHz)"]',
+]
+LOCAL_TASK_1MHZ = "Table II end_to_end latency, local_task, 1 MHz"
+
+
+def test_unknown_keys_and_inputs_are_errors_naming_the_yaml_path() -> None:
+    with pytest.raises(ScenarioError, match=r"sensitivity\.inputs\..*hgh"):
+        load_scenario(TABLE2, ["sensitivity.inputs={camera.fps: {low: 10, hgh: 60}}"])
+    with pytest.raises(ScenarioError, match=r"sensitivity\.inputs\.camera\.nope.*no numeric"):
+        load_scenario(TABLE2, ["sensitivity.inputs={camera.nope: {low: 10, high: 60}}"])
+    with pytest.raises(ScenarioError, match=r"sensitivity\.inputs\.camera\.fps.*outside"):
+        load_scenario(TABLE2, ["sensitivity.inputs={camera.fps: {low: 40 Hz, high: 60 Hz}}"])
+    with pytest.raises(ScenarioError, match=r"sensitivity\.replic"):
+        load_scenario(TABLE2, ["sensitivity.replic=3"])
+
+
+def test_design_is_nominal_then_tornado_then_morris() -> None:
+    scenario = load_scenario(TABLE2, SMALL)
+    found = tasks(scenario, None)
+    phases = [t.payload.phase for t in found]
+    assert phases == ["nominal"] + ["tornado"] * 6 + ["morris"] * 2 * (3 + 1)
+    low = found[1].payload.values
+    assert low["hardware.ue.stages.sg_extraction"] == pytest.approx(0.070)
+    assert low["hardware.ue.stages.segmentation"] == pytest.approx(0.03081)  # nominal
+
+
+def test_table2_tornado_swings_equal_the_closed_form_and_runs_are_deterministic(
+    tmp_path,
+) -> None:
+    scenario = load_scenario(TABLE2, SMALL)
+    run(scenario, tmp_path / "a", progress=False, executor="serial")
+    table = pd.read_csv(tmp_path / "a" / "sensitivity.csv")
+    row = table[
+        (table["output"] == LOCAL_TASK_1MHZ)
+        & (table["input"] == "hardware.ue.stages.sg_extraction")
+    ].iloc[0]
+    # t_local(task) = t_seg + t_bp + t_sg + Psi_sg / R: linear in t_sg with slope 1
+    assert row["swing"] == pytest.approx((0.110 - 0.070) * 1e3, rel=1e-9)
+    assert row["rank"] == 1
+    # a linear output: every elementary effect is the swing, so mu* equals it
+    assert row["mu_star"] == pytest.approx(row["swing"], rel=1e-6)
+    # the paper's 122.8 ms is reached where t_sg = nominal + (122.8 - nominal output) ms
+    expected = 0.08793 + (122.8 - row["output_nominal"]) / 1e3
+    assert row["input_reproducing_paper"] == pytest.approx(expected, rel=1e-9)
+    edge = table[
+        (table["output"] == LOCAL_TASK_1MHZ)
+        & (table["input"] == "hardware.edge.stages.sg_extraction")
+    ].iloc[0]
+    assert edge["swing"] == 0  # the edge's costs do not enter a local scheme
+    summary = pd.read_csv(tmp_path / "a" / "sensitivity_outputs.csv")
+    verified = summary.set_index("output").loc[LOCAL_TASK_1MHZ, "verified_output"]
+    assert verified == pytest.approx(122.8, rel=1e-9)
+    assert (tmp_path / "a" / "tornado_01.png").is_file()
+    assert "## Headline outputs" in (tmp_path / "a" / "report.md").read_text()
+    run(load_scenario(TABLE2, SMALL), tmp_path / "b", progress=False, executor="serial")
+    for name in ("sensitivity.csv", "sensitivity_evaluations.csv", "sensitivity_outputs.csv"):
+        assert (tmp_path / "a" / name).read_bytes() == (tmp_path / "b" / name).read_bytes()
+
+
+def test_crossing_interpolates_piecewise_linearly() -> None:
+    assert crossing([0.0, 1.0, 2.0], [0.0, 10.0, 0.0], 5.0) == pytest.approx(0.5)
+    assert crossing([0.0, 1.0, 2.0], [0.0, 10.0, 20.0], 15.0) == pytest.approx(1.5)
+    assert crossing([0.0, 1.0], [0.0, 10.0], 11.0) is None
+
+
+def test_fdr_evaluations_share_random_numbers() -> None:
+    # two task-level points, one replication: the same inputs give the same outputs, and an
+    # input no point uses (the 2D-SG cost, 3D-SG runs) changes nothing
+    scenario = load_scenario(
+        FDR,
+        [
+            "sweep.grid.fdr.framework=[goc, textual_constraint]",
+            "sweep.grid.fdr.task=[workpiece_sorting]",
+            "sweep.grid.fdr.fault=[object_drop]",
+            "sensitivity.replications=1",
+            'sensitivity.outputs=["detection time vs textual constraints, task-level"]',
+        ],
+    )
+    found = tasks(scenario, None)
+    nominal = evaluate(found[0].payload)["value"].iloc[0]
+    assert evaluate(found[0].payload)["value"].iloc[0] == nominal
+    sg2d = [t for t in found if t.payload.label.startswith("hardware.ue.stages.sg2d")]
+    assert evaluate(sg2d[0].payload)["value"].iloc[0] == nominal
+    assert nominal < 0  # GoC detects faster
