@@ -224,6 +224,19 @@ def _cmd_calibration(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def _cmd_claims(args: argparse.Namespace) -> int:
+    from gocfdr_des.reporting.claims import write_claims
+
+    reports = Path(args.reports)
+    scenarios = Path(args.scenarios) if args.scenarios else Path("scenarios") / reports.name
+    if not (scenarios / "reference").is_dir():
+        raise ScenarioError(
+            f"{scenarios} has no reference/ folder of published values", path="--scenarios"
+        )
+    print(write_claims(reports, scenarios))
+    return EXIT_OK
+
+
 def _cmd_bench(args: argparse.Namespace) -> int:
     from gocfdr_des.bench.suite import run_all_benchmarks
 
@@ -341,6 +354,18 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("report", help="rebuild the report of a run directory from its files")
     p.add_argument("dir")
     p.set_defaults(func=_cmd_report)
+
+    p = sub.add_parser(
+        "claims",
+        help="write REPORTS/CLAIMS.md: every reference claim against the committed results",
+    )
+    p.add_argument("reports", help="a report folder, e.g. reports/paper")
+    p.add_argument(
+        "--scenarios",
+        default=None,
+        help="its scenario folder with reference/ (default: scenarios/<name of REPORTS>)",
+    )
+    p.set_defaults(func=_cmd_claims)
 
     p = sub.add_parser(
         "calibration",

@@ -1,5 +1,6 @@
 """Run many scenarios into one report tree (``make reports``): cheapest study kind first, the
-co-simulation batches last, with one progress bar across the whole batch.
+co-simulation batches last, with one progress bar across the whole batch; then the claims
+table (``CLAIMS.md``) of every group with published reference values.
 
 Each scenario ``<group>/<name>.yaml`` is written to ``<out_root>/<group>/<name>/``. The
 order is by study kind (latency, then fdr, then cosim) and, within a kind, by the number of
@@ -67,4 +68,18 @@ def run_batch(
             run(scenario, out, progress=progress, force=force)  # its points bar below
             bar.update(units_of(scenario))
             done.append(out)
+    write_group_claims(scenarios, root)
     return done
+
+
+def write_group_claims(scenarios: Sequence[Scenario], root: Path) -> list[Path]:
+    """After the batch: ``CLAIMS.md`` in every report group whose scenario folder has a
+    ``reference/`` folder of published values (``reports/paper``)."""
+    from gocfdr_des.reporting.claims import write_claims
+
+    groups = {Path(s.source).resolve().parent for s in scenarios}
+    return [
+        write_claims(root / folder.name, folder)
+        for folder in sorted(groups)
+        if (folder / "reference").is_dir() and (root / folder.name).is_dir()
+    ]
