@@ -107,3 +107,42 @@ def test_fdr_evaluations_share_random_numbers() -> None:
     sg2d = [t for t in found if t.payload.label.startswith("hardware.ue.stages.sg2d")]
     assert evaluate(sg2d[0].payload)["value"].iloc[0] == nominal
     assert nominal < 0  # GoC detects faster
+
+
+def test_sobol_indices_of_a_local_latency_ignore_the_edge() -> None:
+    from gocfdr_des.studies.sensitivity import analysis, design
+
+    scenario = load_scenario(
+        TABLE2,
+        [
+            *SMALL[:2],
+            "sensitivity.method=sobol",
+            "sensitivity.sobol.samples=32",
+            f'sensitivity.outputs=["{LOCAL_TASK_1MHZ}"]',
+        ],
+    )
+    spec = scenario.spec
+    found = tasks(scenario, None)
+    assert len(found) == 1 + 6 + 32 * (3 + 2)
+    rows = pd.concat([evaluate(t.payload) for t in found], ignore_index=True)
+    _, unit = design.evaluations(spec)
+    table = analysis.sensitivity_table(
+        analysis.wide(rows),
+        design.input_ranges(spec),
+        {},
+        "sobol",
+        unit,
+        design.global_seed(spec),
+        4,
+    ).set_index("input")
+    assert table.loc["hardware.edge.stages.sg_extraction", "ST"] == 0  # constant in it
+    # t_local(task) is additive in the two UE costs, whose variances go as range^2 (40 ms vs
+    # 20 ms: 4/5 and 1/5 of the total); a 32-sample estimate keeps the order and the sum
+    sg, seg = (
+        table.loc["hardware.ue.stages.sg_extraction"],
+        table.loc["hardware.ue.stages.segmentation"],
+    )
+    assert sg["ST"] > seg["ST"] and sg["S1"] > 0.5 > seg["S1"]
+    assert sg["S1"] + seg["S1"] == pytest.approx(1.0, abs=0.3)
+    with pytest.raises(ScenarioError, match="power of 2"):
+        load_scenario(TABLE2, ["sensitivity.method=sobol", "sensitivity.sobol.samples=24"])

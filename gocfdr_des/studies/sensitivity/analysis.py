@@ -117,6 +117,9 @@ def _global_indices(
     if len(values) == 0 or not np.all(np.isfinite(values)):
         keys = ("mu_star", "mu_star_conf", "sigma") if method == "morris" else _SOBOL
         return {key: nan for key in keys}
+    if float(np.ptp(values)) == 0.0:  # no input moves it: every index is zero
+        keys = ("mu_star", "mu_star_conf", "sigma") if method == "morris" else _SOBOL
+        return {key: [0.0] * k for key in keys}
     if method == "morris":
         from SALib.analyze import morris
 
