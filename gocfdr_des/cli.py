@@ -79,6 +79,12 @@ def _cmd_validate(args: argparse.Namespace) -> int:
 
 def _what(scenario) -> str:
     """What a scenario runs, over all its sweep points (tasks, frameworks or schemes)."""
+    if scenario.spec.sensitivity is not None:
+        config = scenario.spec.sensitivity
+        return (
+            f"sensitivity analysis: {len(config.inputs)} inputs, {config.evaluations} "
+            f"evaluations ({config.method}) at {config.replications} replication(s)"
+        )
     if scenario.spec.fdr is None:
         return f"schemes: {', '.join(scenario.spec.schemes)}"
     seen: dict[str, list[str]] = {"framework": [], "task": [], "fault": []}

@@ -61,6 +61,15 @@ class SensitivityConfig(StrictModel):
         description="re-evaluate the input value interpolated to reproduce each paper figure",
     )
 
+    @property
+    def evaluations(self) -> int:
+        """Nominal + tornado (2 per input) + the global design's rows."""
+        k = len(self.inputs)
+        design = self.morris.trajectories * (k + 1)
+        if self.method == "sobol":
+            design = self.sobol.samples * (k + 2)
+        return 1 + 2 * k + design
+
     @model_validator(mode="after")
     def _powers_of_two(self) -> SensitivityConfig:
         n = self.sobol.samples

@@ -36,12 +36,8 @@ def units_of(scenario: Scenario) -> int:
     kind = kind_of(scenario.spec).name
     config = scenario.spec.sensitivity
     if config is not None:  # evaluations x (points x reduced replications, or a closed form)
-        k = len(config.inputs)
-        design = config.morris.trajectories * (k + 1)
-        if config.method == "sobol":
-            design = config.sobol.samples * (k + 2)
         per = len(scenario.points) * config.replications * KIND_UNIT_COST["fdr"]
-        return (1 + 2 * k + design) * (per if scenario.spec.fdr is not None else 1)
+        return config.evaluations * (per if scenario.spec.fdr is not None else 1)
     return len(scenario.points) * scenario.spec.replications.count * KIND_UNIT_COST[kind]
 
 

@@ -20,7 +20,7 @@ sweep:                            # the points of fdr_frameworks (a base's sweep
 sensitivity:
   replications: 2
   method: morris
-  morris: {trajectories: 3, levels: 4}
+  morris: {trajectories: 2, levels: 4}   # 1 + 2 x 20 + 2 x 21 = 83 evaluations (time budget)
   outputs: reference
   inputs:
     fdr.textual_constraint.check_rate:

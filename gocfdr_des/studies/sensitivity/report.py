@@ -148,9 +148,13 @@ def write_sensitivity_report(out_dir: str | Path) -> Path:
     lines += ["", "## Per output", ""]
     for i, s in summary.iterrows():
         name = files.tornado_png(i + 1)
-        tornado_plot(table, s["output"], out / name)
         rows = table[table["output"] == s["output"]].sort_values("rank")
-        lines += [f"### {s['output']}", "", f"![tornado]({name})", ""]
+        lines += [f"### {s['output']}", ""]
+        if (rows["swing"] > 0).any():
+            tornado_plot(table, s["output"], out / name)
+            lines += [f"![tornado]({name})", ""]
+        else:
+            lines += ["No input moves this output within its range (no tornado plot).", ""]
         for _, r in rows[rows["swing"] > 0].head(3).iterrows():
             lines.append(
                 f"- `{r['input']}` {_num(r['input_low'])} -> {_num(r['output_at_low'])}, "
