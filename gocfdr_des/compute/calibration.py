@@ -383,6 +383,11 @@ def calibration_table() -> str:
                 f"{_ms(r['ttft_measured_s'])} {_ms(r['ttft_predicted_s'], 9)} "
                 f"{_pct(r['ttft_error_percent'])} {_ms(r['tpot_measured_s'])} "
                 f"{_ms(r['tpot_predicted_s'], 9)} {_pct(r['tpot_error_percent'])}"
+                + (
+                    f"  (reported MBU {r['mbu_reported']:.2f} vs fitted {eff.bandwidth:.2f})"
+                    if "mbu_reported" in r
+                    else ""
+                )
             )
         lines.append("")
     return "\n".join(lines)
