@@ -383,7 +383,10 @@ def claims_markdown(claims: list[Claim]) -> str:
             value += f" [{_fmt(c.ci[0])}, {_fmt(c.ci[1])}]" if c.ci else " (no CI)"
         sens = "not analysed"
         if c.sensitivity is not None:
-            sens = f"[{_fmt(c.sensitivity['range_low'])}, {_fmt(c.sensitivity['range_high'])}]"
+            sens = (
+                f"[{_fmt(c.sensitivity['range_low'])}, {_fmt(c.sensitivity['range_high'])}] "
+                f"(nominal {_fmt(float(c.sensitivity['output_nominal']))} at reduced runs)"
+            )
         run = f"`{c.run}`" + (f" ({c.note})" if c.note else "") if c.run else "-"
         if c.sensitivity is not None:
             run += f"; sensitivity `{c.sensitivity['run']}`"
