@@ -49,6 +49,7 @@ def test_design_is_nominal_then_tornado_then_morris() -> None:
     assert low["hardware.ue.stages.segmentation"] == pytest.approx(0.03081)  # nominal
 
 
+@pytest.mark.slow
 def test_table2_tornado_swings_equal_the_closed_form_and_runs_are_deterministic(
     tmp_path,
 ) -> None:
