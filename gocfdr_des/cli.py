@@ -79,6 +79,12 @@ def _cmd_validate(args: argparse.Namespace) -> int:
 
 def _what(scenario) -> str:
     """What a scenario runs, over all its sweep points (tasks, frameworks or schemes)."""
+    if scenario.spec.sensitivity is not None:
+        config = scenario.spec.sensitivity
+        return (
+            f"sensitivity analysis: {len(config.inputs)} inputs, {config.evaluations} "
+            f"evaluations ({config.method}) at {config.replications} replication(s)"
+        )
     if scenario.spec.fdr is None:
         return f"schemes: {', '.join(scenario.spec.schemes)}"
     seen: dict[str, list[str]] = {"framework": [], "task": [], "fault": []}
@@ -211,6 +217,32 @@ def _cmd_batch(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def _cmd_calibration(args: argparse.Namespace) -> int:
+    from gocfdr_des.compute.calibration import calibration_groups, calibration_table, residuals
+
+    if args.csv:
+        import pandas as pd
+
+        rows = [r for name in calibration_groups() for r in residuals(name)]
+        pd.DataFrame(rows).to_csv(sys.stdout, index=False)
+    else:
+        print(calibration_table())
+    return EXIT_OK
+
+
+def _cmd_claims(args: argparse.Namespace) -> int:
+    from gocfdr_des.reporting.claims import write_claims
+
+    reports = Path(args.reports)
+    scenarios = Path(args.scenarios) if args.scenarios else Path("scenarios") / reports.name
+    if not (scenarios / "reference").is_dir():
+        raise ScenarioError(
+            f"{scenarios} has no reference/ folder of published values", path="--scenarios"
+        )
+    print(write_claims(reports, scenarios))
+    return EXIT_OK
+
+
 def _cmd_bench(args: argparse.Namespace) -> int:
     from gocfdr_des.bench.suite import run_all_benchmarks
 
@@ -328,6 +360,26 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("report", help="rebuild the report of a run directory from its files")
     p.add_argument("dir")
     p.set_defaults(func=_cmd_report)
+
+    p = sub.add_parser(
+        "claims",
+        help="write REPORTS/CLAIMS.md: every reference claim against the committed results",
+    )
+    p.add_argument("reports", help="a report folder, e.g. reports/paper")
+    p.add_argument(
+        "--scenarios",
+        default=None,
+        help="its scenario folder with reference/ (default: scenarios/<name of REPORTS>)",
+    )
+    p.set_defaults(func=_cmd_claims)
+
+    p = sub.add_parser(
+        "calibration",
+        help="the inference calibration groups: fitted MFU/MBU/overhead, fallbacks, and "
+        "every sample's predicted vs measured TTFT/TPOT",
+    )
+    p.add_argument("--csv", action="store_true", help="the per-sample residuals as CSV")
+    p.set_defaults(func=_cmd_calibration)
 
     p = sub.add_parser("bench", help="throughput benchmarks (DES against bare SimPy, sweeps)")
     p.add_argument("--simulated-s", type=float, default=2000.0)

@@ -1,5 +1,6 @@
 """Run many scenarios into one report tree (``make reports``): cheapest study kind first, the
-co-simulation batches last, with one progress bar across the whole batch.
+co-simulation batches last, with one progress bar across the whole batch; then the claims
+table (``CLAIMS.md``) of every group with published reference values.
 
 Each scenario ``<group>/<name>.yaml`` is written to ``<out_root>/<group>/<name>/``. The
 order is by study kind (latency, then fdr, then cosim) and, within a kind, by the number of
@@ -21,7 +22,7 @@ from gocfdr_des.studies.registry import STUDY_KINDS, kind_of
 #: how much one replication of one point costs, relative to the latency kind (measured
 #: order of magnitude on 2 cores: a DES replication ~ms, an FDR replication ~10 ms, a
 #: MuJoCo episode ~seconds)
-KIND_UNIT_COST = {"latency": 1, "fdr": 10, "cosim": 1000}
+KIND_UNIT_COST = {"latency": 1, "fdr": 10, "sensitivity": 10, "cosim": 1000}
 
 
 def planned_order(scenarios: Sequence[Scenario]) -> list[Scenario]:
@@ -33,6 +34,10 @@ def planned_order(scenarios: Sequence[Scenario]) -> list[Scenario]:
 def units_of(scenario: Scenario) -> int:
     """Cost units of a scenario: points x replications x its kind's unit cost."""
     kind = kind_of(scenario.spec).name
+    config = scenario.spec.sensitivity
+    if config is not None:  # evaluations x (points x reduced replications, or a closed form)
+        per = len(scenario.points) * config.replications * KIND_UNIT_COST["fdr"]
+        return config.evaluations * (per if scenario.spec.fdr is not None else 1)
     return len(scenario.points) * scenario.spec.replications.count * KIND_UNIT_COST[kind]
 
 
@@ -59,4 +64,18 @@ def run_batch(
             run(scenario, out, progress=progress, force=force)  # its points bar below
             bar.update(units_of(scenario))
             done.append(out)
+    write_group_claims(scenarios, root)
     return done
+
+
+def write_group_claims(scenarios: Sequence[Scenario], root: Path) -> list[Path]:
+    """After the batch: ``CLAIMS.md`` in every report group whose scenario folder has a
+    ``reference/`` folder of published values (``reports/paper``)."""
+    from gocfdr_des.reporting.claims import write_claims
+
+    groups = {Path(s.source).resolve().parent for s in scenarios}
+    return [
+        write_claims(root / folder.name, folder)
+        for folder in sorted(groups)
+        if (folder / "reference").is_dir() and (root / folder.name).is_dir()
+    ]
