@@ -73,8 +73,8 @@ fdr:
     batch: 1
     # Calibration: each model the group of its family on vLLM (`gocfdr calibration`):
     # 90B/11B-Vision -> vision-vllm (fitted on Llama-3.2-90B-Vision, 4 x H100, vLLM);
-    # 1B -> text-vllm, which has one decode sample only and so falls back to `text`
-    # (TensorRT-LLM, NIM, gpt-fast, megakernel). The paper does not name its stack.
+    # 1B -> text-vllm: decoding from its one vLLM sample (MBU 0.31), prefill from `text`
+    # (TensorRT-LLM, NIM: no vLLM TTFT sample). The paper does not name its stack.
     efficiency: calibrated
     stack: vllm
   tokens: {chars_per_token: 4.0}

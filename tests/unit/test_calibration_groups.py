@@ -59,11 +59,15 @@ def test_the_old_single_median_misses_the_90b_vision_measurement() -> None:
 
 
 def test_a_group_short_of_samples_falls_back_to_its_named_parent_and_says_so() -> None:
+    # text-vllm has its one decode sample (min_samples 1) but no TTFT sample: prefill comes
+    # from the parent, decoding from the group itself
     fit = calibrate_group("text-vllm")
     parent = calibrate_group("text")
-    assert fit.efficiency == parent.efficiency
-    assert fit.bandwidth_from == "text" and fit.compute_from == "text"
-    assert any("parent group 'text'" in n and "decode" in n for n in fit.notes)
+    assert fit.efficiency.compute == parent.efficiency.compute
+    assert fit.compute_from == "text" and fit.bandwidth_from == "text-vllm"
+    assert fit.efficiency.bandwidth == pytest.approx(0.31, abs=0.005)
+    assert fit.efficiency.bandwidth != parent.efficiency.bandwidth
+    assert any("parent group 'text'" in n for n in fit.notes)
 
 
 def test_a_root_group_short_of_samples_fails_with_the_counts(monkeypatch) -> None:

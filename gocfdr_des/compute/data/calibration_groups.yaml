@@ -57,7 +57,11 @@ text-vllm:
   family: text
   stack: vllm
   parent: text
-  min_samples: 2
+  # one decode sample (the 1B vLLM MBU of the Hazy Research post) is taken on its own:
+  # falling back to `text` would give the GoC 1B model TensorRT-LLM-like decoding while the
+  # baselines' vision models get vLLM's (a bias in GoC's favour). Prefill has no sample and
+  # still comes from `text`.
+  min_samples: 1
 
 vision-vllm:
   description: vision models on vLLM
