@@ -8,8 +8,9 @@ One episode couples a task's physics to an FDR framework's timing:
 * the **camera** of the framework's UE pipeline captures at its check rate; each capture
   samples the physics state of the latest control tick at or before the capture time (a lag
   below one control period), computes the 3D scene graph and shows a fault when the
-  detector of Sec. III-C fires on it (a missing expected transition after a step, or a
-  robot next to the human during a motion);
+  detector of Sec. III-C fires on it (a missing expected triplet, or a robot next to the
+  human during a motion). Which triplets are expected follows :func:`task_level_expected`:
+  a lost grasp (a drop) on the next frame, a misplacement after its place step completes;
 * the framework's check, uplink and edge steps take their modelled time (UE GPU, shared
   uplink, edge GPU pool), so a slow framework sees the fault late;
 * at the verdict a **stop command** goes down the downlink; the robot keeps executing its
@@ -55,7 +56,7 @@ from gocfdr_des.cosim.task.plans import PlanStep, nominal_plan
 from gocfdr_des.cosim.task.specs import task_spec
 from gocfdr_des.cosim.task.success import check_success
 from gocfdr_des.cosim.timeline import CosimResult, EpisodeTimeline
-from gocfdr_des.cosim.triplets import caption_of
+from gocfdr_des.cosim.triplets import Triplet, caption_of
 from gocfdr_des.errors import ScenarioError
 from gocfdr_des.frameworks.plan import FrameworkPlan
 from gocfdr_des.frameworks.serving import CallCost
@@ -66,6 +67,23 @@ from gocfdr_des.sim.recovery import Attempt, RecoveryProtocol, execution_record
 from gocfdr_des.sim.ue import CameraTiming
 from gocfdr_des.sim.wiring import UEStreams, camera_phase_s, wire_network
 from gocfdr_des.vocabulary import CHECK_PRIORITY, FAULT_LEVEL
+
+
+def task_level_expected(runner: CoupledRunner) -> tuple[Triplet, ...]:
+    """The triplets the task-level check of a capture expects (paper Sec. III-C).
+
+    The rule, per kind of relation change:
+
+    * **visible at once** -- the ``grasped by`` triplet of the latest completed pick is
+      expected on every frame until the place motion of that object opens the gripper at
+      its release pose (:meth:`CoupledRunner.carried_now`). A drop removes it at once, so
+      the next processed frame's scene graph shows the drop, wherever the place motion is;
+    * **visible at step completion** -- the placement triplets (``inside`` / ``standing
+      on``) are expected once their place step has completed (``runner.delivered``): a
+      misplaced object is still in the gripper, and then settling, until its place step
+      ends, so the check that shows it is the first one after the step completes.
+    """
+    return tuple(dict.fromkeys((*runner.delivered, *runner.carried_now())))
 
 
 @dataclass(frozen=True)
@@ -324,15 +342,20 @@ class CosimEpisode:
 
     def _observe(self, capture_s: float) -> list[Fault]:
         """The faults this capture shows: its scene graph run through the detectors of
-        Sec. III-C (a robot next to the human during a motion; a delivered object no longer
-        where its place step put it)."""
+        Sec. III-C (:func:`task_level_expected` says which triplets the task-level check
+        expects at this instant).
+
+        The verdict comes when the frame has been processed (capture + the framework's stage
+        costs in the UE pipeline); the scene graph is the capture's, so no detection time is
+        taken from the physics event itself."""
         runner = self.runner
         graph = self.builder.compute()
         found: Detection | None = None
         if runner.motion is not None and not runner.motion.finished:
             found = detect_motion_fault(graph, self.robot_captions, step_index=runner.step_index)
-        if found is None and runner.delivered:
-            found = detect_task_fault(graph, runner.delivered, runner.step_index)
+        expected = task_level_expected(runner)
+        if found is None and expected:
+            found = detect_task_fault(graph, expected, runner.step_index)
         if found is None:
             return []
         event = self._fault_event()
@@ -384,12 +407,14 @@ class CosimEpisode:
             and self.context.level == "motion"
         )
 
-    def on_recovery_done(self, proposal: Proposal) -> None:
+    def on_recovery_done(self, proposal: Proposal, attempt_start_s: float) -> None:
+        """An attempt's recovery motion ended: it has an ``execution`` stage record from its
+        own start (one per attempt that moved the robot, like the FDR DES's t_exe draws)."""
         if proposal.steps or self.timeline.recovery_start_s is not None:
             self.timeline.recovery_end_s = self.world.time_s
-            start_s = self.timeline.recovery_start_s or 0.0
+        if proposal.steps:
             self.timeline.stages.append(
-                execution_record(0, -1, "robot", start_s, self.world.time_s)
+                execution_record(0, -1, "robot", attempt_start_s, self.world.time_s)
             )
         self.des_fault = None  # the attempt is over; if the fault persists, a new one opens
 

@@ -6,6 +6,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from typing import TYPE_CHECKING
 
+from gocfdr_des.cosim.physics.control import Place
 from gocfdr_des.cosim.planners.context import Proposal
 from gocfdr_des.cosim.runner import EpisodeHook, PlanRunner, Process, SimPyClock
 from gocfdr_des.cosim.task.plans import PlanStep
@@ -24,6 +25,11 @@ class CoupledRunner(PlanRunner):
     The episode's callbacks run where the plain runner's no-ops do: ``on_motion_start``
     before a motion's first tick, ``after_physics_step`` after every physics step,
     ``on_step_end`` after every step; a step past ``episode.max_step_s`` is stopped.
+
+    It keeps the two kinds of expected triplets the task-level check of Sec. III-C tests
+    (:meth:`expected_now`): ``delivered``, the triplets of every completed place step, and
+    ``carried``, the ``grasped by`` triplet of the latest completed pick, which must hold
+    until the place motion of that object opens the gripper at its release pose.
     """
 
     def __init__(self, episode: CosimEpisode, plan: list[PlanStep]) -> None:
@@ -31,6 +37,8 @@ class CoupledRunner(PlanRunner):
         self.episode = episode
         self.recovery: Proposal | None = None
         self.delivered: tuple[Triplet, ...] = ()  # expected triplets of every completed place
+        self.carried: tuple[Triplet, ...] = ()  # the latest completed pick's, until released
+        self._carried_obj: str | None = None
         self.finished = False
 
     def motion_started(self) -> None:
@@ -45,10 +53,34 @@ class CoupledRunner(PlanRunner):
         """A step past ``max_step_s`` is stopped (not an error in the co-simulation)."""
 
     def step_ended(self, step: PlanStep, status: str) -> None:
-        """The episode's ``on_step_end``; a completed place step counts as delivered."""
+        """The episode's ``on_step_end``; a completed place step counts as delivered, a
+        completed pick as carried (until its object's place lets go)."""
         self.episode.on_step_end(self.step_index, step, status)
         if status == "done" and step.action == "place":
             self.delivered = tuple(dict.fromkeys((*self.delivered, *step.expected)))
+        released = isinstance(self.motion, Place) and self.motion.released
+        if (
+            step.action == "place"
+            and step.obj == self._carried_obj
+            and (status == "done" or released)
+        ):
+            self.carried, self._carried_obj = (), None
+        if status == "done" and step.action == "pick":
+            self.carried, self._carried_obj = step.expected, step.obj
+
+    def carried_now(self) -> tuple[Triplet, ...]:
+        """The ``grasped by`` triplets expected at this instant: those of the latest completed
+        pick, unless the place motion of its object has released it at its target (a
+        release the motion did not make itself, such as a drop, leaves them expected)."""
+        motion = self.motion
+        if (
+            self.carried
+            and isinstance(motion, Place)
+            and motion.obj == self._carried_obj
+            and motion.released
+        ):
+            return ()
+        return self.carried
 
     def _recover(self, hooks: Sequence[EpisodeHook]) -> Process[int | None]:
         """Stopped: hold until the recovery command arrives (physics keeps running), run the
@@ -77,7 +109,7 @@ class CoupledRunner(PlanRunner):
                     yield from self.tick(hooks)
                 waited_s += 10 * self.world.control_period_s
         episode.timeline.execution_total_s += self.world.time_s - attempt_start_s
-        episode.on_recovery_done(proposal)
+        episode.on_recovery_done(proposal, attempt_start_s)
         return proposal.resume_step
 
     def process(self, hooks: Sequence[EpisodeHook]) -> Process[None]:

@@ -1,7 +1,10 @@
 """Fault detection on scene graphs (paper Sec. III-C).
 
-- Task-level: after a motion completes, the symbolic transition it was expected to cause is
-  missing from the scene graph (e.g. no ``(parcel, grasped by, robot)`` after a pick).
+- Task-level: a symbolic transition a completed motion was expected to cause is missing
+  from the scene graph (e.g. no ``(parcel, grasped by, robot)`` after a pick, or no
+  ``(parcel, standing on, pallet)`` after a place). Which triplets are expected on a frame
+  is the co-simulation's rule (:func:`gocfdr_des.cosim.bridge.task_level_expected`): a lost
+  grasp shows on the next frame, a placement once its place step has completed.
 - Motion-level: during a motion, the scene graph holds an unexpected proximity relation
   (``next to`` or ``touching``) between a robot and a task-irrelevant node (the human).
 """

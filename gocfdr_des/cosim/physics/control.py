@@ -355,6 +355,8 @@ class Place(Motion):
     ``target_pos_m`` is where the object's origin should come to rest; the object is released
     :data:`RELEASE_CLEARANCE_M` above it. ``target_yaw_rad`` is the object's final yaw.
     ``target_offset_m`` is added to the target (used to inject placement noise).
+    ``released`` tells whether the motion released the object itself (at its release pose),
+    as opposed to a grasp lost on the way (an injected drop releases the weld directly).
     """
 
     obj: str = ""
@@ -362,6 +364,7 @@ class Place(Motion):
     target_yaw_rad: float = 0.0
     grasp_spec: GraspSpec = field(default_factory=GraspSpec)
     target_offset_m: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    released: bool = field(default=False, init=False)  # the motion opened the gripper itself
 
     @property
     def label(self) -> str:
@@ -405,6 +408,7 @@ class Place(Motion):
         yield _Line(lambda: release.offset(dz_m=APPROACH_HEIGHT_M))
 
     def _let_go(self, arm: Arm) -> None:
+        self.released = True
         arm.release()
         arm.set_gripper(closed=False)
 
