@@ -60,6 +60,7 @@ from gocfdr_des.cosim.triplets import Triplet, caption_of
 from gocfdr_des.errors import ScenarioError
 from gocfdr_des.frameworks.plan import FrameworkPlan
 from gocfdr_des.frameworks.serving import CallCost
+from gocfdr_des.results.records import StageRecord
 from gocfdr_des.rng import stream
 from gocfdr_des.scenario.schema import ScenarioSpec
 from gocfdr_des.sim.frames import Fault
@@ -213,6 +214,7 @@ class CosimEpisode:
         self.detection: Detection | None = None
         self.context: RecoveryContext | None = None
         self.landed_s: float | None = None
+        self._attempt_closed_s = 0.0  # end of the latest attempt (a later one waits from it)
         self.given_up = False
         self.false_alarms = 0
         self.constraint_calls = 0
@@ -392,8 +394,45 @@ class CosimEpisode:
         self.timeline.stages.append(record)
 
     def _on_detect(self, fault: Fault) -> None:
+        self._record_detecting_frame(fault)
         attempt = Attempt(ue=0, frame=-1, tally=self.timeline, records=self.timeline.stages)
         self.env.process(self.protocol.recover(self.recovery, attempt))
+
+    def _record_detecting_frame(self, fault: Fault) -> None:
+        """The attempt's detecting frame, as the FDR DES counts it (paper Sec. III-E): the
+        wait for its capture (from the fault, or from the end of the previous attempt), its
+        admission wait, and each of its pipeline steps, flagged before or after the verdict
+        (:func:`gocfdr_des.vocabulary.fdr_category` turns them into FDR categories)."""
+        frame = fault.frame
+        if frame is None or fault.verdict_s is None or self.timeline.fault_s is None:
+            return
+        opened_s = max(self.timeline.fault_s, self._attempt_closed_s)
+        admitted_s = frame.admitted_s if frame.admitted_s is not None else frame.capture_s
+        wait = StageRecord(
+            frame.index,
+            "frame_wait",
+            "camera",
+            "camera",
+            opened_s,
+            opened_s,
+            frame.capture_s,
+            None,
+            None,
+        )
+        admission = StageRecord(
+            frame.index,
+            "admission",
+            "ue",
+            "ue",
+            frame.capture_s,
+            admitted_s,
+            admitted_s,
+            None,
+            None,
+        )
+        stages = self.timeline.frame_stages
+        stages.extend([(wait, True), (admission, True)])
+        stages.extend((r, r.end_s <= fault.verdict_s + 1e-12) for r in frame.steps)
 
     def path_clear(self) -> bool:
         """GoC after a motion-level recovery: the way to the interrupted goal is clear."""
@@ -417,6 +456,7 @@ class CosimEpisode:
                 execution_record(0, -1, "robot", attempt_start_s, self.world.time_s)
             )
         self.des_fault = None  # the attempt is over; if the fault persists, a new one opens
+        self._attempt_closed_s = self.world.time_s
 
     # -- run ----------------------------------------------------------------------------------
     def run(self) -> CosimResult:

@@ -25,7 +25,10 @@ class EpisodeTimeline:
     collision_with: str = ""
     execution_total_s: float = 0.0  # recovery motions (and GoC's wait for a clear path)
     proposals: list[str] = field(default_factory=list)
-    stages: list[StageRecord] = field(default_factory=list)
+    stages: list[StageRecord] = field(default_factory=list)  # the stop and the recoveries
+    # each attempt's detecting frame: capture wait, admission, pipeline steps, each with
+    # whether it ended by the attempt's verdict
+    frame_stages: list[tuple[StageRecord, bool]] = field(default_factory=list)
 
     @property
     def fdr_s(self) -> float | None:

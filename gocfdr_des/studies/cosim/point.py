@@ -20,12 +20,18 @@ from typing import TYPE_CHECKING, Any
 
 import pandas as pd
 
+from gocfdr_des.results.records import StageRecord
 from gocfdr_des.rng import stream
 from gocfdr_des.scenario.schema import ScenarioSpec
+from gocfdr_des.vocabulary import fdr_category
 
 if TYPE_CHECKING:
     from gocfdr_des.cosim.bridge import EpisodeConfig, EpisodeDraws
     from gocfdr_des.frameworks.plan import FrameworkPlan
+
+
+STOP_CATEGORY = "stop"
+"""Category of the stop command's stage rows: it is not part of any FDR category."""
 
 
 @dataclass(frozen=True)
@@ -130,8 +136,9 @@ def run_episode_row(
         "proposal": t.proposals[-1] if t.proposals else "",
         "rendered": media_dir is not None,
     }
-    stages = [
-        {
+
+    def stage_row(r: StageRecord, category: str) -> dict[str, Any]:
+        return {
             **base,
             "kind": "cosim_stage",
             "replication": replication,
@@ -141,7 +148,14 @@ def run_episode_row(
             "start_s": r.start_s,
             "end_s": r.end_s,
             "fault_s": t.fault_s,
+            "category": category,
         }
+
+    # the FDR DES's categories (Sec. III-E): the detecting frames' steps up to the verdict
+    # are detection; the stop command runs beside the recovery and has none of its own
+    stages = [stage_row(r, fdr_category(r.stage, before)) for r, before in t.frame_stages]
+    stages += [
+        stage_row(r, STOP_CATEGORY if r.stage == "stop_command" else fdr_category(r.stage, False))
         for r in t.stages
     ]
     if media_dir and episode.recorder is not None:
