@@ -211,6 +211,13 @@ def _cmd_batch(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def _cmd_export_motions(args: argparse.Namespace) -> int:
+    from gocfdr_des.studies.cosim.motions import export_motions
+
+    print(export_motions([Path(r) for r in args.runs], Path(args.out)))
+    return EXIT_OK
+
+
 def _cmd_bench(args: argparse.Namespace) -> int:
     from gocfdr_des.bench.suite import run_all_benchmarks
 
@@ -338,6 +345,19 @@ def build_parser() -> argparse.ArgumentParser:
         help="also time the 100-point x 1000-replication fading sweep (minutes)",
     )
     p.set_defaults(func=_cmd_bench)
+
+    p = sub.add_parser("cosim", help="co-simulation outputs for other studies")
+    cosim = p.add_subparsers(dest="cosim_command", required=True, parser_class=_Parser)
+    q = cosim.add_parser(
+        "export-motions",
+        help="write the recovery-motion durations measured by cosim runs as the empirical "
+        "distribution files (and index.csv) that fdr.recovery_motions reads",
+    )
+    q.add_argument("runs", nargs="+", metavar="RUN_DIR", help="co-simulation run directories")
+    q.add_argument(
+        "--out", required=True, help="folder of the files, e.g. scenarios/paper/fdr/motions"
+    )
+    q.set_defaults(func=_cmd_export_motions)
     return parser
 
 

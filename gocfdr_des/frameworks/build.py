@@ -159,7 +159,7 @@ def goc_plan(spec: ScenarioSpec) -> FrameworkPlan:
         teacher=teacher,
         invalid_output_probability=cfg.invalid_output_probability,
         command_bytes=_bytes(output),
-        execution=cost_distribution(task.recovery_execution[fdr.fault]),
+        execution=cost_distribution(fdr.execution_cost()),
     )
     return FrameworkPlan(
         framework="goc",
@@ -201,7 +201,7 @@ def _baseline_recovery(
         teacher=None,
         invalid_output_probability=0.0,
         command_bytes=_bytes(output),
-        execution=cost_distribution(task.recovery_execution[fdr.fault]),
+        execution=cost_distribution(fdr.execution_cost()),
     )
 
 

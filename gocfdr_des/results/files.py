@@ -47,3 +47,5 @@ COSIM_SUMMARY_CSV = "cosim_summary.csv"
 COSIM_STAGES_CSV = "cosim_stages.csv"
 COSIM_PNG = "cosim_success_fdr.png"
 MEDIA_DIR = "media"
+MOTION_DURATIONS_DIR = "motion_durations"  # measured t_exe files + index.csv
+RECONCILIATION_CSV = "reconciliation.csv"  # the FDR DES beside the co-simulation

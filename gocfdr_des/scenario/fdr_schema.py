@@ -12,7 +12,14 @@ from typing import Literal
 
 from pydantic import Field, field_validator, model_validator
 
-from gocfdr_des.scenario.base import FaultsConfig, StageCost, StrictModel, cost_mean_s
+from gocfdr_des.scenario.base import (
+    FaultsConfig,
+    StageCost,
+    StageCostConfig,
+    StrictModel,
+    cost_mean_s,
+)
+from gocfdr_des.scenario.motions import MotionEntry, read_motion_index
 from gocfdr_des.scenario.quantities import DurationS, FrequencyHz, LengthM
 from gocfdr_des.vocabulary import (
     FAULT_LEVEL,
@@ -208,6 +215,13 @@ class FdrConfig(StrictModel):
     textual_constraint: TextualConfig = TextualConfig()
     spatial_constraint: SpatialConfig = SpatialConfig()
     max_attempts: int = Field(3, ge=1, description="recoveries of one fault before giving up")
+    recovery_motions: str | None = Field(
+        None,
+        description="index.csv of recovery-motion durations measured in the co-simulation "
+        "(gocfdr cosim export-motions), relative to the scenario file; t_exe of a (task, "
+        "fault, framework) it lists is resampled from them, else the task's "
+        "recovery_execution holds",
+    )
     arrivals: dict[FaultType, FaultsConfig] = Field(
         default_factory=dict,
         description="arrival process per fault type (default: cell.faults, or the single "
@@ -226,13 +240,42 @@ class FdrConfig(StrictModel):
             raise ValueError("the 2D-SG ablation covers task-level faults only (Sec. V-E)")
         return self
 
+    @field_validator("recovery_motions")
+    @classmethod
+    def _index_readable(cls, path: str | None) -> str | None:
+        if path is not None:
+            read_motion_index(path)  # a missing file, column or samples file fails here
+        return path
+
     @property
     def level(self) -> str:
         return FAULT_LEVEL[self.fault]
+
+    def motion_entry(self) -> MotionEntry | None:
+        """The measured recovery motions of this point's (task, fault, framework), if the
+        index lists them."""
+        if self.recovery_motions is None:
+            return None
+        return read_motion_index(self.recovery_motions).get((self.task, self.fault, self.framework))
+
+    def execution_cost(self) -> StageCost:
+        """``t_exe`` of this point: the co-simulation's measured durations where
+        ``recovery_motions`` lists the key, else the task's ``recovery_execution``."""
+        entry = self.motion_entry()
+        if entry is None:
+            return self.task_config.recovery_execution[self.fault]
+        return StageCostConfig(dist="empirical", file=str(entry.path))
+
+    def execution_source(self) -> str:
+        """Where ``t_exe`` comes from, in words (for the reports)."""
+        entry = self.motion_entry()
+        if entry is None:
+            return "assumed (tasks' recovery_execution)"
+        return f"measured in {entry.source} (n={entry.n})"
 
     @property
     def task_config(self) -> TaskConfig:
         return self.tasks[self.task]
 
     def execution_mean_s(self) -> float:
-        return cost_mean_s(self.task_config.recovery_execution[self.fault])
+        return cost_mean_s(self.execution_cost())

@@ -311,11 +311,25 @@ def _resolve_fdr_tasks(data: dict[str, Any], base_dir: Path) -> dict[str, Any]:
 
 
 def _anchor_tokenizer(data: dict[str, Any], base_dir: Path) -> dict[str, Any]:
-    """``fdr.tokens.tokenizer`` is relative to the scenario file, not the working directory."""
-    tokens = (data.get("fdr") or {}).get("tokens") if isinstance(data.get("fdr"), dict) else None
+    """``fdr.tokens.tokenizer`` and ``fdr.recovery_motions`` are relative to the scenario
+    file, not the working directory."""
+    fdr = data.get("fdr")
+    tokens = fdr.get("tokens") if isinstance(fdr, dict) else None
     if isinstance(tokens, dict) and isinstance(tokens.get("tokenizer"), str):
         tokens["tokenizer"] = str(base_dir / Path(tokens["tokenizer"]).expanduser())
+    if isinstance(fdr, dict) and isinstance(fdr.get("recovery_motions"), str):
+        fdr["recovery_motions"] = _portable(base_dir / fdr["recovery_motions"])
     return data
+
+
+def _portable(path: Path) -> str:
+    """``path`` relative to the working directory where it lies below it (so the resolved
+    scenario a report writes does not name the checkout's location), else absolute."""
+    resolved = path.resolve()
+    try:
+        return resolved.relative_to(Path.cwd().resolve()).as_posix()
+    except ValueError:
+        return str(resolved)
 
 
 def _anchor_tasks(tasks: dict[str, Any], base_dir: Path) -> dict[str, Any]:

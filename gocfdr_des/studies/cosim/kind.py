@@ -4,7 +4,11 @@ Outputs: ``breakdown.csv`` (tidy means: detection, stop, execution and ``end_to_
 FDR time, in ms), ``thresholds.json``, ``cosim_episodes.csv`` (one row per episode),
 ``cosim_summary.csv`` (per point: success rate with a Wilson interval, collisions, FDR /
 detection / stop / execution times with CIs, rounds, real-time factor),
-``cosim_stages.csv``, ``media/`` (keyframes and a GIF per rendered episode),
+``cosim_stages.csv`` (with each row's FDR category), ``reconciliation.csv`` (the FDR DES of
+the same points beside the co-simulation, category by category, with the causes),
+``motion_durations/`` (the measured recovery-motion durations per
+task, fault type and framework, with ``index.csv``: what ``fdr.recovery_motions`` reads),
+``media/`` (keyframes and a GIF per rendered episode),
 ``cosim_success_fdr.png`` and ``report.md``.
 """
 
@@ -19,7 +23,9 @@ from gocfdr_des.results.store import RunStore
 from gocfdr_des.scenario.loader import Scenario
 from gocfdr_des.scenario.schema import ScenarioSpec
 from gocfdr_des.studies import sweep
+from gocfdr_des.studies.cosim.motions import motion_samples, write_motion_files
 from gocfdr_des.studies.cosim.point import CosimPayload, simulate_cosim_point
+from gocfdr_des.studies.cosim.reconcile import cosim_categories, des_categories, reconcile
 from gocfdr_des.studies.cosim.report import write_cosim_reports
 from gocfdr_des.studies.cosim.tables import cosim_breakdown, cosim_summary
 from gocfdr_des.studies.executors import Task
@@ -56,11 +62,13 @@ def result_tables(scenario: Scenario, rows: pd.DataFrame, points: pd.DataFrame) 
     episodes = rows[rows["kind"] == "cosim_episode"].dropna(axis=1, how="all")
     episodes = episodes.merge(points, on="point", how="left").reset_index(drop=True)
     stages = rows[rows["kind"] == "cosim_stage"].dropna(axis=1, how="all").reset_index(drop=True)
+    cosim = cosim_categories(episodes, stages)
     return FdrRunResult(
         {
             "episodes": episodes,
             "stages": stages,
             "summary": cosim_summary(episodes, scenario.spec.statistics.confidence),
+            "reconciliation": reconcile(des_categories(scenario), cosim),
         }
     )
 
@@ -75,6 +83,9 @@ def write(scenario: Scenario, result: FdrRunResult, out_dir: Path) -> None:
     breakdown = cosim_breakdown(tables["summary"], sweep.points_table(scenario))
     runs.write_table(files.BREAKDOWN_CSV, breakdown)
     runs.write_json(files.THRESHOLDS_JSON, sweep.base_thresholds(scenario))
+    runs.write_table(files.RECONCILIATION_CSV, tables["reconciliation"])
+    samples = motion_samples(tables["episodes"], tables["stages"])
+    write_motion_files(samples, runs.path(files.MOTION_DURATIONS_DIR), scenario.spec.name)
 
 
 KIND = StudyKind(

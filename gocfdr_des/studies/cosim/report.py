@@ -15,6 +15,7 @@ import pandas as pd
 from gocfdr_des.errors import ScenarioError
 from gocfdr_des.results import files, store
 from gocfdr_des.results.provenance import overrides_note, paper_warning
+from gocfdr_des.studies.cosim.reconcile import reconciliation_markdown
 
 
 def _f(value: object, digits: int = 2) -> str:
@@ -240,6 +241,20 @@ def write_cosim_reports(out_dir: str | Path) -> Path:
             "points, per task; the paper column quotes Sec. V-B/V-C.\n",
             paper_warning(manifest),
             comparison,
+        ]
+    if runs.exists(files.RECONCILIATION_CSV):
+        sections += [
+            "## FDR DES against the co-simulation, category by category\n",
+            "The FDR DES runs every point of this scenario with the same configuration "
+            "(channel, devices, serving, framework settings, replications); both FDR times "
+            "are split by one rule (`vocabulary.fdr_category`: service up to the verdict is "
+            "detection, waiting for a device queueing, then transmission, inference, twin, "
+            "execution; `other` is what no category covers). The DES's recovery-motion "
+            "durations are the ones the committed co-simulation reports measured "
+            "(`fdr.recovery_motions`). Difference = co-simulation minus DES; each cause is "
+            "the rule of `studies/cosim/reconcile.py` for the category, level and framework, "
+            f"with this run's figures. Per task and fault type: `{files.RECONCILIATION_CSV}`.\n",
+            reconciliation_markdown(runs.table(files.RECONCILIATION_CSV)),
         ]
     failures = episodes[~episodes["success"].astype(bool)]
     if len(failures):

@@ -1,0 +1,263 @@
+"""The FDR DES beside the co-simulation, category by category (paper Sec. III-E).
+
+For every point of a cosim run and each of its fault types, the FDR DES runs the same
+configuration (the point's scenario with ``fdr.fault`` set and no ``cosim`` section: the
+same channel, devices, serving, framework settings, replication count and ``t_exe`` source)
+and both FDR times are split into the six categories of
+:data:`gocfdr_des.vocabulary.FDR_CATEGORIES` by one rule,
+:func:`gocfdr_des.vocabulary.fdr_category`: service up to the verdict is detection, waiting
+for a device is queueing, after the verdict the links are transmission, the model rounds
+inference, edge points and twin checks the twin, the recovery motion execution. What the
+categories do not cover is ``other`` (FDR time minus their sum).
+
+Each row's ``cause`` comes from :func:`cause`, a rule keyed on the category, the fault
+level and type and the framework's configuration, filled with the two runs' own figures
+(frame waits, rounds, attempts, stop arrival), never written per row by hand.
+
+Rows: one per (framework, level, task, fault, category) and the (framework, level)
+aggregates (``task`` and ``fault`` = ``all``: the mean over the point means).
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import pandas as pd
+
+from gocfdr_des.scenario.loader import Scenario
+from gocfdr_des.studies.cosim.point import STOP_CATEGORY
+from gocfdr_des.vocabulary import FDR_CATEGORIES
+
+__all__ = ["CATEGORIES", "cause", "cosim_categories", "des_categories", "reconcile"]
+
+OTHER = "other"
+CATEGORIES: tuple[str, ...] = (*FDR_CATEGORIES, OTHER, "end_to_end")
+"""The rows of a reconciliation per point: the six categories, the rest, FDR time."""
+KEYS = ["framework", "level", "task", "fault"]
+SAME_S = 0.05
+"""A difference below this (seconds) is reported as agreement."""
+
+
+def _means(per_fault: pd.DataFrame, extra: list[str]) -> pd.DataFrame:
+    """Per key: the mean of every category column and of ``extra``, and the count."""
+    columns = [f"{c}_s" for c in CATEGORIES] + extra
+    grouped = per_fault.groupby(KEYS, sort=True)
+    out = grouped[columns].mean()
+    out["n"] = grouped.size()
+    return out.reset_index()
+
+
+def cosim_categories(episodes: pd.DataFrame, stages: pd.DataFrame) -> pd.DataFrame:
+    """Per recovered episode: each category's time from its stage rows (service to the
+    row's category, waiting to queueing; the stop command beside them), ``other`` = FDR time
+    minus their sum; then the means per key."""
+    done = episodes[episodes["fdr_s"].notna()]
+    rows = []
+    for episode in done.itertuples(index=False):
+        mine = stages[
+            (stages["point"] == episode.point)
+            & (stages["replication"] == episode.replication)
+            & (stages["category"] != STOP_CATEGORY)
+        ]
+        sums = dict.fromkeys(FDR_CATEGORIES, 0.0)
+        for r in mine.itertuples(index=False):
+            sums[r.category] += r.end_s - r.start_s
+            sums["queueing"] += r.start_s - r.request_s
+        fdr_s = float(episode.fdr_s)
+        row = {
+            "framework": episode.framework,
+            "level": episode.level,
+            "task": episode.task,
+            "fault": episode.fault_kind,
+            **{f"{c}_s": v for c, v in sums.items()},
+            f"{OTHER}_s": fdr_s - sum(sums.values()),
+            "end_to_end_s": fdr_s,
+            "visible_s": float(episode.visible_s),
+            "stop_s": float(episode.stop_s),
+            "rounds": float(episode.rounds),
+            "attempts": float(episode.attempts),
+        }
+        rows.append(row)
+    return _means(pd.DataFrame(rows), ["visible_s", "stop_s", "rounds", "attempts"])
+
+
+def des_categories(scenario: Scenario) -> pd.DataFrame:
+    """The FDR DES of every point and fault type of the cosim scenario, as category means
+    per key, with the ``t_exe`` source of each key."""
+    from gocfdr_des.studies.fdr.point import simulate_fdr_point
+    from gocfdr_des.studies.sweep import PointPayload
+
+    rows: list[pd.DataFrame] = []
+    sources: dict[tuple[str, str, str], str] = {}
+    for point in scenario.points:
+        spec = point.spec
+        assert spec.fdr is not None and spec.cosim is not None
+        for fault in spec.cosim.faults:
+            fdr = spec.fdr.model_copy(update={"fault": fault})
+            des = spec.model_copy(update={"fdr": fdr, "cosim": None})
+            out = simulate_fdr_point(PointPayload(point.index, des, False))
+            faults = out[(out["kind"] == "fdr_fault") & out["recovered"].astype(bool)].copy()
+            faults["fault"] = fault
+            rows.append(faults)
+            sources[(fdr.framework, fdr.task, fault)] = fdr.execution_source()
+    faults = pd.concat(rows, ignore_index=True)
+    for c in FDR_CATEGORIES:
+        faults[f"{c}_s"] = faults[f"{c}_s"].astype(float)
+    faults["end_to_end_s"] = faults["fdr_s"].astype(float)
+    faults[f"{OTHER}_s"] = faults["end_to_end_s"] - faults[[f"{c}_s" for c in FDR_CATEGORIES]].sum(
+        axis=1
+    )
+    faults["visible_s"] = float("nan")  # a DES fault is visible at once
+    faults["stop_s"] = faults["stop_s"].astype(float)
+    faults["rounds"] = faults["rounds"].astype(float)
+    faults["attempts"] = faults["attempts"].astype(float)
+    means = _means(faults, ["visible_s", "stop_s", "rounds", "attempts"])
+    means["execution_source"] = [
+        sources[(r.framework, r.task, r.fault)] for r in means.itertuples(index=False)
+    ]
+    return means
+
+
+def cause(category: str, row: dict[str, Any]) -> str:
+    """Why the DES and the co-simulation differ (or agree) in ``category`` for one key.
+
+    ``row`` holds the key (``framework``, ``level``, ``fault``), the two values
+    (``des_s``, ``cosim_s``) and each run's context figures (``des_<x>``, ``cosim_<x>`` for
+    ``visible_s``, ``stop_s``, ``rounds``, ``attempts``) and ``execution_source``.
+    """
+    level, fault = row["level"], row["fault"]
+    rounds = f"rounds per fault {row['des_rounds']:.2f} (DES) vs {row['cosim_rounds']:.2f}"
+    attempts = f"attempts {row['des_attempts']:.2f} (DES) vs {row['cosim_attempts']:.2f}"
+    if category == "detection" and fault == "all" and level == "task":
+        return "; ".join(
+            f"{kind}: {cause(category, {**row, 'fault': kind})}"
+            for kind in ("object_drop", "placement_noise")
+        )
+    if category == "detection":
+        if level == "motion":
+            return (
+                "co-simulation: the fault starts when the human starts walking; it shows once "
+                "the hand is within the human proximity distance of a moving robot (first "
+                f"flagged capture {row['cosim_visible_s']:.2f} s after the fault on average); "
+                "DES: the fault is visible on the next capture"
+            )
+        if fault == "placement_noise":
+            return (
+                "both from the landing: the co-simulation dates the fault at the place step's "
+                "end and checks the placement triplets from then on; the DES checks the next "
+                "frame after the fault; the rest is frame phase and per-check recall draws"
+            )
+        return (
+            "both on the next processed frame: the dropped object's grasped-by triplet "
+            "vanishes at once in the co-simulation, the DES fault is visible at once; the "
+            "rest is frame phase and per-check recall draws"
+        )
+    if category == "transmission":
+        return (
+            "same link model (one UE on the scenario's channel); the co-simulation's "
+            "recovery command is the planner's JSON proposal, the DES's the modelled output"
+        )
+    if category == "queueing":
+        return (
+            "same edge-GPU pool and priorities; contention differs with when the checks and "
+            "the baselines' per-motion constraint calls fall (physics motions in the "
+            "co-simulation, motion_duration in the DES)"
+        )
+    if category == "inference":
+        return f"same cost model per call; {rounds}"
+    if category == "digital_twin":
+        if row["framework"] != "goc" or level != "motion":
+            return "no twin verification at this level or framework"
+        return (
+            "same verification time per round; the co-simulation's twin checks each "
+            "proposal geometrically, the DES draws it with round_success_probability; " + rounds
+        )
+    if category == "execution":
+        hold = (
+            " (GoC: with the hold at the safe waypoint until the way is clear)"
+            if level == "motion"
+            else ""
+        )
+        measured = "measured" in str(row["execution_source"])
+        origin = (
+            "the DES resamples the durations the committed co-simulation reports measured, "
+            "so what remains is resampling and any change of the co-simulation since"
+            if measured
+            else "the DES draws the task's assumed recovery_execution"
+        )
+        return (
+            f"t_exe {row['execution_source']}; co-simulation: this run's recovery motions "
+            f"in physics{hold}; {origin}; {attempts}"
+        )
+    if category == OTHER:
+        return (
+            "co-simulation only: planning starts on the stopped robot (the stop arrives "
+            f"{row['cosim_stop_s'] - row['cosim_visible_s']:.2f} s after the first flagged "
+            "capture on average, after the check and the downlink) and motions start on "
+            "control ticks; DES: planning starts at the verdict"
+        )
+    return "the sum of the rows above"
+
+
+def reconcile(des: pd.DataFrame, cosim: pd.DataFrame) -> pd.DataFrame:
+    """The long table: per key and category the DES and co-simulation means, their
+    difference (co-simulation minus DES), agreement and cause; keys both runs have."""
+    both = des.merge(cosim, on=KEYS, suffixes=("_des", "_cosim"))
+    aggregate = both.groupby(["framework", "level"], sort=True).mean(numeric_only=True)
+    aggregate = aggregate.reset_index().assign(task="all", fault="all")
+    sources = both.groupby(["framework", "level"])["execution_source"].agg(
+        lambda s: "; ".join(sorted(set(s)))
+    )
+    aggregate["execution_source"] = [
+        sources[(r.framework, r.level)] for r in aggregate.itertuples(index=False)
+    ]
+    rows = []
+    for frame in (both, aggregate):
+        for r in frame.to_dict("records"):
+            context = {
+                "framework": r["framework"],
+                "level": r["level"],
+                "fault": r["fault"],
+                "execution_source": r["execution_source"],
+                **{
+                    f"{side}_{x}": r[f"{x}_{side}"]
+                    for side in ("des", "cosim")
+                    for x in ("visible_s", "stop_s", "rounds", "attempts")
+                },
+            }
+            for category in CATEGORIES:
+                des_s, cosim_s = r[f"{category}_s_des"], r[f"{category}_s_cosim"]
+                diff = cosim_s - des_s
+                rows.append(
+                    {
+                        **{k: r[k] for k in KEYS},
+                        "category": category,
+                        "des_s": des_s,
+                        "cosim_s": cosim_s,
+                        "difference_s": diff,
+                        "agrees": abs(diff) < SAME_S,
+                        "des_n": r["n_des"],
+                        "cosim_n": r["n_cosim"],
+                        "cause": cause(category, {**context, "des_s": des_s, "cosim_s": cosim_s}),
+                    }
+                )
+    return pd.DataFrame(rows)
+
+
+def reconciliation_markdown(table: pd.DataFrame) -> str:
+    """The (framework, level) aggregates as one Markdown table per framework and level."""
+    agg = table[table["task"] == "all"]
+    blocks = []
+    for (framework, level), part in agg.groupby(["framework", "level"], sort=True):
+        lines = [
+            f"**{framework}, {level} level** (mean over tasks and fault types)\n",
+            "| category | FDR DES (s) | co-simulation (s) | difference (s) | cause |",
+            "|---|---:|---:|---:|---|",
+        ]
+        for r in part.itertuples(index=False):
+            lines.append(
+                f"| {r.category} | {r.des_s:.3f} | {r.cosim_s:.3f} | {r.difference_s:+.3f} | "
+                f"{'agrees' if r.agrees else r.cause} |"
+            )
+        blocks.append("\n".join(lines) + "\n")
+    return "\n".join(blocks)
