@@ -64,10 +64,12 @@ class MotionEntry:
 def read_motion_index(path: str) -> dict[tuple[str, str, str], MotionEntry]:
     """The entries of an index, keyed by (task, fault, framework).
 
-    Raises ``ValueError`` naming the index, the line and the rule for a missing column, a
-    duplicate key or a listed file that does not exist.
+    Raises ``ValueError`` naming the index (and the line and the rule) for a missing index,
+    a missing column, a duplicate key or a listed file that does not exist.
     """
     index = Path(path)
+    if not index.is_file():
+        raise ValueError(f"index {path!r} not found (write it with gocfdr cosim export-motions)")
     with index.open(encoding="utf-8", newline="") as handle:
         reader = csv.DictReader(handle)
         missing = [c for c in INDEX_COLUMNS if c not in (reader.fieldnames or [])]

@@ -41,7 +41,10 @@ def motion_samples(episodes: pd.DataFrame, stages: pd.DataFrame) -> dict[Key, li
 
     Raises ``ValueError`` when the run has variants (a variant's motions have no key here).
     """
-    if "variant" in episodes.columns and episodes["variant"].fillna("").astype(str).ne("").any():
+    if (
+        "variant" in episodes.columns
+        and episodes["variant"].astype("string").fillna("").ne("").any()
+    ):
         raise ValueError(
             "recovery motions are keyed by task, fault and framework: a run with "
             "variants has no file per variant"
