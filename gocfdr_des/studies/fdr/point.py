@@ -200,6 +200,7 @@ def point_labels(payload: PointPayload) -> dict[str, Any]:
         "fault_type": fdr.fault,
         "level": fdr.level,
         "variant": fdr.variant,
+        "execution_source": fdr.execution_source(),
     }
 
 

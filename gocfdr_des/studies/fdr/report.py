@@ -147,9 +147,42 @@ def _assumptions(spec: dict[str, Any]) -> str:
         f"probability per check {text['detection_probability']}.",
         f"- Spatial constraints: checks at {spatial['check_rate']} Hz, detection "
         f"probability per check {spatial['detection_probability']}.",
-        "- Recovery-motion durations (t_exe) are the task file's distributions; a failed "
-        f"recovery leaves a new fault (at most {fdr['max_attempts']} attempts).",
+        "- Recovery-motion durations (t_exe): "
+        + (
+            f"resampled from the co-simulation's measured motions (`{fdr['recovery_motions']}`) "
+            "where it lists the task, fault and framework, else the task file's distributions"
+            if fdr.get("recovery_motions")
+            else "the task file's distributions"
+        )
+        + f"; a failed recovery leaves a new fault (at most {fdr['max_attempts']} attempts).",
     ]
+    return "\n".join(lines) + "\n"
+
+
+def motions_markdown(summary: pd.DataFrame) -> str:
+    """Mean t_exe per framework and level and where it comes from (measured or assumed)."""
+    if "execution_source" not in summary.columns:
+        return ""
+    done = summary.dropna(subset=["execution_mean_s"])
+    if done.empty:
+        return ""
+    measured = done["execution_source"].astype(str).str.startswith("measured")
+    lines = [
+        "## Recovery motions (t_exe)\n",
+        f"{int(measured.sum())} of {len(done)} points resample the recovery-motion durations "
+        "the co-simulation measured in physics (`gocfdr cosim export-motions`); the rest use "
+        "the task file's assumption. The co-simulation reports set this DES beside the "
+        "co-simulation category by category (`reconciliation.csv`, with a cause per "
+        "difference).\n",
+        "| framework | level | execution mean (s) | FDR mean (s) | t_exe source |",
+        "|---|---|---:|---:|---|",
+    ]
+    for (framework, level), part in done.groupby(["framework", "level"], sort=False):
+        sources = "; ".join(sorted(set(part["execution_source"].astype(str))))
+        lines.append(
+            f"| {framework} | {level} | {part['execution_mean_s'].mean():.2f} | "
+            f"{part['fdr_mean_s'].mean():.2f} | {sources} |"
+        )
     return "\n".join(lines) + "\n"
 
 
@@ -161,9 +194,10 @@ def _differences(summary: pd.DataFrame) -> str:
     share = (done["execution_mean_s"] / done["fdr_mean_s"]).groupby(done["framework"]).mean()
     parts = ", ".join(f"{k} {v:.0%}" for k, v in share.items())
     return (
-        "Why the numbers differ: the recovery motion's execution time is an input here (the "
-        f"task file), and it is on average this share of the FDR time: {parts}. It is the "
-        "same for every framework, so it dilutes every relative reduction; the column "
+        "Why the numbers differ: the recovery motion's execution time (measured in the "
+        "co-simulation, or the task file's assumption: see Recovery motions) is on average "
+        f"this share of the FDR time: {parts}. It hardly depends on the framework's "
+        "detection and inference, so it dilutes every relative reduction; the column "
         '"without execution" shows the comparison with it left out. Detection of the '
         "baselines depends on their check rates, the VLM's per-check cost and the assumed "
         "per-check detection probabilities, none of which the paper states.\n"
@@ -209,6 +243,7 @@ def write_fdr_reports(out_dir: str | Path) -> Path:
         breakdown_markdown(summary),
         f"![breakdown]({files.FDR_BREAKDOWN_PNG})\n",
     ]
+    sections.append(motions_markdown(summary))
     if has_gantt:
         sections += ["## One fault per framework\n", f"![gantt]({files.FDR_GANTT_PNG})\n"]
     if runs.exists(files.FDR_COMPARISON_CSV):

@@ -38,6 +38,8 @@ def fdr_summary(faults: pd.DataFrame, points: pd.DataFrame, confidence: float) -
     for _point, group in faults.groupby("point", sort=True):
         first = group.iloc[0]
         row: dict[str, Any] = {c: first[c] for c in _labels(group)}
+        if "execution_source" in group.columns:
+            row["execution_source"] = first["execution_source"]  # where t_exe comes from
         done = group[group["recovered"].astype(bool)]
         rate = wilson_interval(len(done), len(group), confidence)
         row.update(
