@@ -249,8 +249,18 @@ def reconciliation_markdown(table: pd.DataFrame) -> str:
     agg = table[table["task"] == "all"]
     blocks = []
     for (framework, level), part in agg.groupby(["framework", "level"], sort=True):
+        total = part[part["category"] == "end_to_end"].iloc[0]
+        parts = part[~part["category"].isin(["end_to_end"])]
+        parts = parts.reindex(parts["difference_s"].abs().sort_values(ascending=False).index)
+        shares = ", ".join(
+            f"{r.category} {r.difference_s:+.2f} s" for r in parts.itertuples() if not r.agrees
+        )
         lines = [
-            f"**{framework}, {level} level** (mean over tasks and fault types)\n",
+            f"**{framework}, {level} level** (mean over tasks and fault types): FDR time "
+            f"{total.des_s:.2f} s in the DES, {total.cosim_s:.2f} s in the co-simulation "
+            f"({total.difference_s:+.2f} s"
+            + (f"; by category: {shares}" if shares else "")
+            + ")\n",
             "| category | FDR DES (s) | co-simulation (s) | difference (s) | cause |",
             "|---|---:|---:|---:|---|",
         ]
