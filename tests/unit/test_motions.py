@@ -150,3 +150,22 @@ def test_the_causes_follow_the_category_level_and_fault() -> None:
     assert "no twin" in cause("digital_twin", row)
     assert "resamples" in cause("execution", row)
     assert "0.20 s after the first flagged capture" in cause("other", row)
+
+
+def test_a_difference_in_attempts_is_compared_per_attempt() -> None:
+    row = {
+        "framework": "goc",
+        "level": "motion",
+        "fault": "external_disturbance",
+        "execution_source": "measured in cosim_motion_level (n=45)",
+        "des_rounds": 2.0,
+        "cosim_rounds": 2.1,
+        "des_attempts": 1.0,
+        "cosim_attempts": 2.0,
+        "des_s": 3.5,
+        "cosim_s": 7.2,
+    }
+    text = cause("execution", row)
+    assert "attempts per fault 1.00 (DES) vs 2.00" in text
+    assert "per attempt 3.500 s vs 3.600 s" in text
+    assert "per attempt" not in cause("execution", {**row, "cosim_attempts": 1.0})

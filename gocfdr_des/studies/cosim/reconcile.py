@@ -118,7 +118,35 @@ def des_categories(scenario: Scenario) -> pd.DataFrame:
     return means
 
 
+def _per_attempt(category: str, row: dict[str, Any]) -> str:
+    """Where the two runs make different numbers of attempts per fault, the category per
+    attempt (each attempt has its own detecting frame, rounds, command and motion)."""
+    des_n, cosim_n = row["des_attempts"], row["cosim_attempts"]
+    if abs(des_n - cosim_n) < 0.05 or min(des_n, cosim_n) <= 0 or category == OTHER:
+        return ""
+    persists = (
+        "the human stays on the path (disturbance_dwell), so the fault persists after a "
+        "detour and re-opens"
+        if row["level"] == "motion"
+        else "a fault that persists after a recovery re-opens"
+    )
+    return (
+        f"; attempts per fault {des_n:.2f} (DES) vs {cosim_n:.2f} (co-simulation: {persists}), "
+        f"per attempt {row['des_s'] / des_n:.3f} s vs {row['cosim_s'] / cosim_n:.3f} s"
+    )
+
+
 def cause(category: str, row: dict[str, Any]) -> str:
+    """Why the DES and the co-simulation differ (or agree) in ``category`` for one key: the
+    category's rule (:func:`_category_cause`) and, where the attempts per fault differ, the
+    comparison per attempt."""
+    text = _category_cause(category, row)
+    if "des_s" in row and "cosim_s" in row and category != "end_to_end":
+        text += _per_attempt(category, row)
+    return text
+
+
+def _category_cause(category: str, row: dict[str, Any]) -> str:
     """Why the DES and the co-simulation differ (or agree) in ``category`` for one key.
 
     ``row`` holds the key (``framework``, ``level``, ``fault``), the two values
@@ -127,10 +155,9 @@ def cause(category: str, row: dict[str, Any]) -> str:
     """
     level, fault = row["level"], row["fault"]
     rounds = f"rounds per fault {row['des_rounds']:.2f} (DES) vs {row['cosim_rounds']:.2f}"
-    attempts = f"attempts {row['des_attempts']:.2f} (DES) vs {row['cosim_attempts']:.2f}"
     if category == "detection" and fault == "all" and level == "task":
         return "; ".join(
-            f"{kind}: {cause(category, {**row, 'fault': kind})}"
+            f"{kind}: {_category_cause(category, {**row, 'fault': kind})}"
             for kind in ("object_drop", "placement_noise")
         )
     if category == "detection":
@@ -187,7 +214,7 @@ def cause(category: str, row: dict[str, Any]) -> str:
         )
         return (
             f"t_exe {row['execution_source']}; co-simulation: this run's recovery motions "
-            f"in physics{hold}; {origin}; {attempts}"
+            f"in physics{hold}; {origin}"
         )
     if category == OTHER:
         return (
@@ -199,15 +226,27 @@ def cause(category: str, row: dict[str, Any]) -> str:
     return "the sum of the rows above"
 
 
+def _sources_text(sources: pd.Series) -> str:
+    """The t_exe sources of several keys in one phrase: ``measured in X (n=12, 14)``."""
+    measured: dict[str, list[str]] = {}
+    other: set[str] = set()
+    for text in sources:
+        name, _, n = str(text).removeprefix("measured in ").partition(" (n=")
+        if str(text).startswith("measured in ") and n:
+            measured.setdefault(name, []).append(n.rstrip(")"))
+        else:
+            other.add(str(text))
+    parts = [f"measured in {k} (n={', '.join(v)})" for k, v in sorted(measured.items())]
+    return "; ".join([*parts, *sorted(other)])
+
+
 def reconcile(des: pd.DataFrame, cosim: pd.DataFrame) -> pd.DataFrame:
     """The long table: per key and category the DES and co-simulation means, their
     difference (co-simulation minus DES), agreement and cause; keys both runs have."""
     both = des.merge(cosim, on=KEYS, suffixes=("_des", "_cosim"))
     aggregate = both.groupby(["framework", "level"], sort=True).mean(numeric_only=True)
     aggregate = aggregate.reset_index().assign(task="all", fault="all")
-    sources = both.groupby(["framework", "level"])["execution_source"].agg(
-        lambda s: "; ".join(sorted(set(s)))
-    )
+    sources = both.groupby(["framework", "level"])["execution_source"].agg(_sources_text)
     aggregate["execution_source"] = [
         sources[(r.framework, r.level)] for r in aggregate.itertuples(index=False)
     ]
