@@ -2,8 +2,10 @@
 # the objects (for keypoints and edge points in prompts), the motion duration (how often the
 # baselines write constraints) and the duration of each fault's recovery motion (t_exe).
 # Durations are this tool's assumptions (UR5e-class arm at moderate speed: a pick-and-place
-# takes 3-5 s, a waypoint detour 2-3 s); the paper reports none. The co-simulation issue
-# replaces them with physics.
+# takes 3-5 s, a waypoint detour 2-3 s); the paper reports none. The paper scenarios take
+# t_exe from the co-simulation instead (fdr.recovery_motions: motions/index.csv, the recovery
+# motions measured in physics per task, fault type and framework); these distributions hold
+# only for a key the index does not list.
 workpiece_sorting:
   description: >-
     One robot sorts three workpieces (red, green, blue) into the containers of the same
