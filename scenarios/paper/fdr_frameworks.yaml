@@ -67,6 +67,10 @@ fdr:
   task: workpiece_sorting
   fault: object_drop
   tasks: fdr/tasks.yaml
+  # t_exe: the recovery motions the co-simulation measured in physics, per task, fault type
+  # and framework (gocfdr cosim export-motions reports/paper/cosim_task_level
+  # reports/paper/cosim_motion_level --out scenarios/paper/fdr/motions)
+  recovery_motions: fdr/motions/index.csv
   serving:
     hardware: a100-80gb-sxm
     gpus: 4
