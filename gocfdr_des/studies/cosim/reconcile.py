@@ -207,8 +207,10 @@ def _category_cause(category: str, row: dict[str, Any]) -> str:
         )
         measured = "measured" in str(row["execution_source"])
         origin = (
-            "the DES resamples the durations the committed co-simulation reports measured, "
-            "so what remains is resampling and any change of the co-simulation since"
+            "the DES resamples the durations the committed co-simulation reports measured "
+            "(every executed attempt, also those of faults never recovered, which the "
+            "co-simulation's mean leaves out), so what remains is that selection, resampling "
+            "and any change of the co-simulation since"
             if measured
             else "the DES draws the task's assumed recovery_execution"
         )
