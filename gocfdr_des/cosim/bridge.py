@@ -8,8 +8,9 @@ One episode couples a task's physics to an FDR framework's timing:
 * the **camera** of the framework's UE pipeline captures at its check rate; each capture
   samples the physics state of the latest control tick at or before the capture time (a lag
   below one control period), computes the 3D scene graph and shows a fault when the
-  detector of Sec. III-C fires on it (a missing expected transition after a step, or a
-  robot next to the human during a motion);
+  detector of Sec. III-C fires on it (a missing expected triplet, or a robot next to the
+  human during a motion). Which triplets are expected follows :func:`task_level_expected`:
+  a lost grasp (a drop) on the next frame, a misplacement after its place step completes;
 * the framework's check, uplink and edge steps take their modelled time (UE GPU, shared
   uplink, edge GPU pool), so a slow framework sees the fault late;
 * at the verdict a **stop command** goes down the downlink; the robot keeps executing its
@@ -55,10 +56,11 @@ from gocfdr_des.cosim.task.plans import PlanStep, nominal_plan
 from gocfdr_des.cosim.task.specs import task_spec
 from gocfdr_des.cosim.task.success import check_success
 from gocfdr_des.cosim.timeline import CosimResult, EpisodeTimeline
-from gocfdr_des.cosim.triplets import caption_of
+from gocfdr_des.cosim.triplets import Triplet, caption_of
 from gocfdr_des.errors import ScenarioError
 from gocfdr_des.frameworks.plan import FrameworkPlan
 from gocfdr_des.frameworks.serving import CallCost
+from gocfdr_des.results.records import StageRecord
 from gocfdr_des.rng import stream
 from gocfdr_des.scenario.schema import ScenarioSpec
 from gocfdr_des.sim.frames import Fault
@@ -66,6 +68,23 @@ from gocfdr_des.sim.recovery import Attempt, RecoveryProtocol, execution_record
 from gocfdr_des.sim.ue import CameraTiming
 from gocfdr_des.sim.wiring import UEStreams, camera_phase_s, wire_network
 from gocfdr_des.vocabulary import CHECK_PRIORITY, FAULT_LEVEL
+
+
+def task_level_expected(runner: CoupledRunner) -> tuple[Triplet, ...]:
+    """The triplets the task-level check of a capture expects (paper Sec. III-C).
+
+    The rule, per kind of relation change:
+
+    * **visible at once** -- the ``grasped by`` triplet of the latest completed pick is
+      expected on every frame until the place motion of that object opens the gripper at
+      its release pose (:meth:`CoupledRunner.carried_now`). A drop removes it at once, so
+      the next processed frame's scene graph shows the drop, wherever the place motion is;
+    * **visible at step completion** -- the placement triplets (``inside`` / ``standing
+      on``) are expected once their place step has completed (``runner.delivered``): a
+      misplaced object is still in the gripper, and then settling, until its place step
+      ends, so the check that shows it is the first one after the step completes.
+    """
+    return tuple(dict.fromkeys((*runner.delivered, *runner.carried_now())))
 
 
 @dataclass(frozen=True)
@@ -195,6 +214,7 @@ class CosimEpisode:
         self.detection: Detection | None = None
         self.context: RecoveryContext | None = None
         self.landed_s: float | None = None
+        self._attempt_closed_s = 0.0  # end of the latest attempt (a later one waits from it)
         self.given_up = False
         self.false_alarms = 0
         self.constraint_calls = 0
@@ -324,15 +344,20 @@ class CosimEpisode:
 
     def _observe(self, capture_s: float) -> list[Fault]:
         """The faults this capture shows: its scene graph run through the detectors of
-        Sec. III-C (a robot next to the human during a motion; a delivered object no longer
-        where its place step put it)."""
+        Sec. III-C (:func:`task_level_expected` says which triplets the task-level check
+        expects at this instant).
+
+        The verdict comes when the frame has been processed (capture + the framework's stage
+        costs in the UE pipeline); the scene graph is the capture's, so no detection time is
+        taken from the physics event itself."""
         runner = self.runner
         graph = self.builder.compute()
         found: Detection | None = None
         if runner.motion is not None and not runner.motion.finished:
             found = detect_motion_fault(graph, self.robot_captions, step_index=runner.step_index)
-        if found is None and runner.delivered:
-            found = detect_task_fault(graph, runner.delivered, runner.step_index)
+        expected = task_level_expected(runner)
+        if found is None and expected:
+            found = detect_task_fault(graph, expected, runner.step_index)
         if found is None:
             return []
         event = self._fault_event()
@@ -369,8 +394,45 @@ class CosimEpisode:
         self.timeline.stages.append(record)
 
     def _on_detect(self, fault: Fault) -> None:
+        self._record_detecting_frame(fault)
         attempt = Attempt(ue=0, frame=-1, tally=self.timeline, records=self.timeline.stages)
         self.env.process(self.protocol.recover(self.recovery, attempt))
+
+    def _record_detecting_frame(self, fault: Fault) -> None:
+        """The attempt's detecting frame, as the FDR DES counts it (paper Sec. III-E): the
+        wait for its capture (from the fault, or from the end of the previous attempt), its
+        admission wait, and each of its pipeline steps, flagged before or after the verdict
+        (:func:`gocfdr_des.vocabulary.fdr_category` turns them into FDR categories)."""
+        frame = fault.frame
+        if frame is None or fault.verdict_s is None or self.timeline.fault_s is None:
+            return
+        opened_s = max(self.timeline.fault_s, self._attempt_closed_s)
+        admitted_s = frame.admitted_s if frame.admitted_s is not None else frame.capture_s
+        wait = StageRecord(
+            frame.index,
+            "frame_wait",
+            "camera",
+            "camera",
+            opened_s,
+            opened_s,
+            frame.capture_s,
+            None,
+            None,
+        )
+        admission = StageRecord(
+            frame.index,
+            "admission",
+            "ue",
+            "ue",
+            frame.capture_s,
+            admitted_s,
+            admitted_s,
+            None,
+            None,
+        )
+        stages = self.timeline.frame_stages
+        stages.extend([(wait, True), (admission, True)])
+        stages.extend((r, r.end_s <= fault.verdict_s + 1e-12) for r in frame.steps)
 
     def path_clear(self) -> bool:
         """GoC after a motion-level recovery: the way to the interrupted goal is clear."""
@@ -384,14 +446,17 @@ class CosimEpisode:
             and self.context.level == "motion"
         )
 
-    def on_recovery_done(self, proposal: Proposal) -> None:
+    def on_recovery_done(self, proposal: Proposal, attempt_start_s: float) -> None:
+        """An attempt's recovery motion ended: it has an ``execution`` stage record from its
+        own start (one per attempt that moved the robot, like the FDR DES's t_exe draws)."""
         if proposal.steps or self.timeline.recovery_start_s is not None:
             self.timeline.recovery_end_s = self.world.time_s
-            start_s = self.timeline.recovery_start_s or 0.0
+        if proposal.steps:
             self.timeline.stages.append(
-                execution_record(0, -1, "robot", start_s, self.world.time_s)
+                execution_record(0, -1, "robot", attempt_start_s, self.world.time_s)
             )
         self.des_fault = None  # the attempt is over; if the fault persists, a new one opens
+        self._attempt_closed_s = self.world.time_s
 
     # -- run ----------------------------------------------------------------------------------
     def run(self) -> CosimResult:
