@@ -218,6 +218,9 @@ class CosimEpisode:
         self._is_human[list(self._human_geoms)] = True
         self._is_robot = np.zeros(self.world.model.ngeom, dtype=bool)
         self._is_robot[list(robot_geoms)] = True
+        # geom pair (g1, g2) is a robot-human pair: one lookup per contact in check_collision
+        human, robot = self._is_human, self._is_robot
+        self._robot_human_pair = (human[:, None] & robot[None, :]) | (robot[:, None] & human)
         self._wire()
 
     # -- wiring --------------------------------------------------------------------------
@@ -280,10 +283,8 @@ class CosimEpisode:
         if data.ncon == 0:
             return
         pairs = data.contact.geom[: data.ncon]
-        a, b = self._is_human[pairs[:, 0]], self._is_human[pairs[:, 1]]
-        ra, rb = self._is_robot[pairs[:, 0]], self._is_robot[pairs[:, 1]]
-        hit = (a & rb) | (b & ra)
-        if np.any(hit):
+        hit = self._robot_human_pair[pairs[:, 0], pairs[:, 1]]
+        if hit.any():
             self.timeline.collision_s = self.world.time_s
             k = int(np.argmax(hit))
             model = self.world.model

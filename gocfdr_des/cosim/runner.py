@@ -43,6 +43,10 @@ Process = Generator[simpy.Event, object, T]
 class Clock(Protocol):
     """How one control period of simulated time passes before a physics step."""
 
+    def event(self, period_s: float) -> simpy.Event | None:
+        """The event to wait for while ``period_s`` passes (None: it passes at once)."""
+        ...
+
     def advance(self, period_s: float) -> Process[None]:
         """Let ``period_s`` pass (yield the events to wait for, if any)."""
         ...
@@ -50,6 +54,10 @@ class Clock(Protocol):
 
 class ImmediateClock:
     """The plain clock: a control period passes at once (no event is yielded)."""
+
+    def event(self, period_s: float) -> None:
+        """Nothing to wait for."""
+        return None
 
     def advance(self, period_s: float) -> Process[None]:
         """Nothing to wait for."""
@@ -65,6 +73,10 @@ class SimPyClock:
     """The co-simulation clock: a control period is ``period_s`` of SimPy time."""
 
     env: simpy.Environment
+
+    def event(self, period_s: float) -> simpy.Event:
+        """A timeout of one control period on the SimPy clock."""
+        return self.env.timeout(period_s)
 
     def advance(self, period_s: float) -> Process[None]:
         """Wait one control period on the SimPy clock."""
@@ -151,7 +163,9 @@ class PlanRunner:
         """One control tick without a motion: hooks, one control period, one physics step."""
         for hook in hooks:
             hook.on_tick(self)
-        yield from self.clock.advance(self.world.control_period_s)
+        wait = self.clock.event(self.world.control_period_s)  # not a nested generator per tick
+        if wait is not None:
+            yield wait
         self.world.step_control()
         self.physics_stepped()
 
@@ -170,7 +184,9 @@ class PlanRunner:
                 hook.on_tick(self)
             if self.motion.tick():
                 break
-            yield from self.clock.advance(self.world.control_period_s)
+            wait = self.clock.event(self.world.control_period_s)
+            if wait is not None:
+                yield wait
             self.world.step_control()
             self.physics_stepped()
             if self.abort:

@@ -162,6 +162,17 @@ class SceneGraphBuilder:
         sizes = [len(n.geoms) for n in self.nodes]
         self._starts = np.concatenate(([0], np.cumsum(sizes)[:-1]))
         self._pairs = self._considered_pairs()
+        # the pairs as index arrays with their distance limits, for one vectorised gap test
+        pair_index = np.array(self._pairs, dtype=int).reshape(-1, 2)
+        self._pair_i, self._pair_j = pair_index[:, 0], pair_index[:, 1]
+        self._pair_limit_m = np.array(
+            [
+                HUMAN_NEAR_DISTANCE_M
+                if "human" in (self.nodes[i].kind, self.nodes[j].kind)
+                else NEAR_DISTANCE_M
+                for i, j in self._pairs
+            ]
+        )
         self._pads = {
             i: (world.robots[n.name].left_pad_geoms, world.robots[n.name].right_pad_geoms)
             for i, n in enumerate(self.nodes)
@@ -228,8 +239,9 @@ class SceneGraphBuilder:
             np.minimum.reduceat(gaps, self._starts, axis=0), self._starts, axis=1
         )
         lo_g, hi_g = centres - halves, centres + halves
-        lo = np.minimum.reduceat(lo_g, self._starts, axis=0)
-        hi = np.maximum.reduceat(hi_g, self._starts, axis=0)
+        # per-node boxes as nested lists of floats: the predicates below compare scalars
+        lo = np.minimum.reduceat(lo_g, self._starts, axis=0).tolist()
+        hi = np.maximum.reduceat(hi_g, self._starts, axis=0).tolist()
 
         contacts = contact_geom_pairs(data)
         node_pairs = self._geom_node[contacts] if len(contacts) else np.zeros((0, 2), int)
@@ -240,13 +252,12 @@ class SceneGraphBuilder:
 
         triplets: list[Triplet] = []
         near_pairs: list[tuple[int, int, str | None]] = []
-        for i, j in self._pairs:
-            a, b = self.nodes[i], self.nodes[j]
-            limit = HUMAN_NEAR_DISTANCE_M if "human" in (a.kind, b.kind) else NEAR_DISTANCE_M
-            if node_gap[i, j] > limit:
-                continue
+        pair_gap = node_gap[self._pair_i, self._pair_j]
+        near = np.flatnonzero(~(pair_gap > self._pair_limit_m)).tolist()  # in pair order
+        for k in near:
+            i, j = self._pairs[k]
             touch = (i, j) in touching
-            close = touch or node_gap[i, j] <= CONTACT_GAP_M
+            close = touch or pair_gap[k] <= CONTACT_GAP_M
             triplet = self._relation(i, j, lo, hi, touch, close, contact_geoms)
             near_pairs.append((i, j, triplet.relation))
             triplets.append(triplet)
@@ -259,8 +270,8 @@ class SceneGraphBuilder:
         self,
         i: int,
         j: int,
-        lo: np.ndarray,
-        hi: np.ndarray,
+        lo: list[list[float]],
+        hi: list[list[float]],
         touch: bool,
         close: bool,
         contact_geoms: set[tuple[int, int]],
@@ -305,13 +316,19 @@ class SceneGraphBuilder:
         return kept
 
 
-def _inside(lo: np.ndarray, hi: np.ndarray, c_lo: np.ndarray, c_hi: np.ndarray) -> bool:
-    centre = (lo + hi) / 2
-    in_xy = bool(np.all(centre[:2] >= c_lo[:2]) and np.all(centre[:2] <= c_hi[:2]))
+def _centre_within_xy(
+    lo: list[float], hi: list[float], s_lo: list[float], s_hi: list[float]
+) -> bool:
+    """The box (lo, hi)'s centre lies within the other box's x and y extent."""
+    cx, cy = (lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2
+    return s_lo[0] <= cx <= s_hi[0] and s_lo[1] <= cy <= s_hi[1]
+
+
+def _inside(lo: list[float], hi: list[float], c_lo: list[float], c_hi: list[float]) -> bool:
+    in_xy = _centre_within_xy(lo, hi, c_lo, c_hi)
     return in_xy and c_lo[2] - STAND_TOL_M <= lo[2] <= c_lo[2] + INSIDE_FLOOR_BAND_M
 
 
-def _stands_on(lo: np.ndarray, hi: np.ndarray, s_lo: np.ndarray, s_hi: np.ndarray) -> bool:
-    centre = (lo + hi) / 2
-    above = bool(np.all(centre[:2] >= s_lo[:2]) and np.all(centre[:2] <= s_hi[:2]))
+def _stands_on(lo: list[float], hi: list[float], s_lo: list[float], s_hi: list[float]) -> bool:
+    above = _centre_within_xy(lo, hi, s_lo, s_hi)
     return above and abs(lo[2] - s_hi[2]) <= STAND_TOL_M

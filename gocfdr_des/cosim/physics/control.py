@@ -191,9 +191,12 @@ class _Line(_Segment):
         self._t_s += dt_s
         s = _min_jerk(min(1.0, self._t_s / self._duration_s))
         assert self._start is not None  # set above on the first tick
-        pos = np.add(self._start.pos_m, s * np.subtract(self._end.pos_m, self._start.pos_m))
+        # start + s (end - start) per coordinate, in plain floats (the same IEEE operations
+        # as the numpy expression, without its per-tick arrays)
+        (x0, y0, z0), (x1, y1, z1) = self._start.pos_m, self._end.pos_m
+        pos = (x0 + s * (x1 - x0), y0 + s * (y1 - y0), z0 + s * (z1 - z0))
         yaw = self._start.yaw_rad + s * (self._end.yaw_rad - self._start.yaw_rad)
-        arm.ik.step(ToolPose.at(pos, yaw), dt_s)
+        arm.ik.step(ToolPose(pos, yaw), dt_s)
         arm.command()
         if self._t_s < self._duration_s:
             return False

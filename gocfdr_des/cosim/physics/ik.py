@@ -92,6 +92,13 @@ class DifferentialIK:
         self._damping_eye = self.damping**2 * np.eye(6)
         self._q_lo = robot.joint_range_rad[:, 0].copy()
         self._q_hi = robot.joint_range_rad[:, 1].copy()
+        # per-tick buffers: the arm's qpos/dof addresses as slices when contiguous (views,
+        # no fancy-index copy), the target rotation, the quaternion and rotation error
+        self._qpos_idx = _as_slice(robot.qpos_adr)
+        self._dof_idx = _as_slice(robot.dof_adr)
+        self._target_rot = np.array([[1.0, 0.0, 0.0], [0.0, -1.0, 0.0], [0.0, 0.0, -1.0]])
+        self._quat = np.empty(4)
+        self._err_rot = np.empty(3)
         self.q_cmd = np.array(q_init_rad, dtype=float)
         self._forward()
 
@@ -101,7 +108,7 @@ class DifferentialIK:
         self._forward()
 
     def _forward(self) -> None:
-        self._kin.qpos[self.robot.qpos_adr] = self.q_cmd
+        self._kin.qpos[self._qpos_idx] = self.q_cmd
         mujoco.mj_kinematics(self.model, self._kin)
 
     def commanded_pose(self) -> tuple[np.ndarray, np.ndarray]:
@@ -111,36 +118,64 @@ class DifferentialIK:
 
     def pose_error(self, target: ToolPose) -> tuple[np.ndarray, np.ndarray]:
         """World-frame position error (m) and rotation-vector error (rad) at ``q_cmd``."""
+        self._pose_error(target)
+        return self._err[:3].copy(), self._err[3:].copy()
+
+    def _pose_error(self, target: ToolPose) -> None:
+        """:meth:`pose_error` into ``self._err`` (position, then rotation vector)."""
         site = self.robot.tcp_site
-        err_pos = np.asarray(target.pos_m) - self._kin.site_xpos[site]
+        xpos = self._kin.site_xpos[site]
+        err = self._err
+        x, y, z = target.pos_m
+        err[0] = x - xpos[0]
+        err[1] = y - xpos[1]
+        err[2] = z - xpos[2]
         rot = self._kin.site_xmat[site].reshape(3, 3)
-        r_err = top_down_rotation(target.yaw_rad) @ rot.T
-        quat = np.empty(4)
-        mujoco.mju_mat2Quat(quat, r_err.ravel())
-        err_rot = np.empty(3)
-        mujoco.mju_quat2Vel(err_rot, quat, 1.0)
-        return err_pos, err_rot
+        c, s = math.cos(target.yaw_rad), math.sin(target.yaw_rad)
+        target_rot = self._target_rot  # top_down_rotation(target.yaw_rad), in place
+        target_rot[0, 0] = c
+        target_rot[0, 1] = s
+        target_rot[1, 0] = s
+        target_rot[1, 1] = -c
+        r_err = target_rot @ rot.T
+        mujoco.mju_mat2Quat(self._quat, r_err.ravel())
+        mujoco.mju_quat2Vel(self._err_rot, self._quat, 1.0)
+        err[3:] = self._err_rot
 
     def step(self, target: ToolPose, dt_s: float) -> float:
         """One DLS update of ``q_cmd`` toward ``target``; returns the position error (m).
 
         The update is clipped to the joint limits and to ``max_joint_speed_rad_s * dt_s``.
+        The arithmetic is that of the plain ``numpy`` expression ``jac.T @ solve(jac @ jac.T +
+        lambda^2 I, err)``, written into preallocated buffers (one step per control tick).
         """
-        err_pos, err_rot = self.pose_error(target)
+        self._pose_error(target)
         mujoco.mj_comPos(self.model, self._kin)
         mujoco.mj_jacSite(self.model, self._kin, self._jacp, self._jacr, self.robot.tcp_site)
-        dof = self.robot.dof_adr
-        self._jac[:3] = self._jacp[:, dof]
-        self._jac[3:] = self._jacr[:, dof]
-        self._err[:3] = err_pos
-        self._err[3:] = err_rot
+        dof = self._dof_idx
         jac = self._jac
-        lhs = jac @ jac.T + self._damping_eye
+        jac[:3] = self._jacp[:, dof]
+        jac[3:] = self._jacr[:, dof]
+        lhs = jac @ jac.T
+        lhs += self._damping_eye
         dq = jac.T @ np.linalg.solve(lhs, self._err)
         max_step = self.max_joint_speed_rad_s * dt_s
         peak = float(np.abs(dq).max())
         if peak > max_step:
             dq *= max_step / peak
-        self.q_cmd = np.clip(self.q_cmd + dq, self._q_lo, self._q_hi)
+        dq += self.q_cmd
+        np.maximum(dq, self._q_lo, out=dq)  # np.clip(q_cmd + dq, lo, hi), without its wrapper
+        np.minimum(dq, self._q_hi, out=dq)
+        self.q_cmd = dq
         self._forward()
-        return float(np.linalg.norm(err_pos))
+        err = self._err
+        return math.sqrt(err[0] * err[0] + err[1] * err[1] + err[2] * err[2])
+
+
+def _as_slice(index: np.ndarray) -> slice | np.ndarray:
+    """``index`` as a slice when it is a contiguous ascending run (a view instead of a copy
+    when indexing), else unchanged."""
+    start = int(index[0])
+    if np.array_equal(index, np.arange(start, start + len(index))):
+        return slice(start, start + len(index))
+    return index

@@ -10,6 +10,7 @@ how MuJoCo reports the automatic reset it does on divergence) raises
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import mujoco
@@ -44,6 +45,7 @@ _BAD_STATE_WARNINGS = (
     mujoco.mjtWarning.mjWARN_BADQACC,
 )
 _BAD_STATE_INDEX = np.array([int(w) for w in _BAD_STATE_WARNINGS])
+_BAD_QPOS, _BAD_QVEL, _BAD_QACC = (int(w) for w in _BAD_STATE_WARNINGS)
 
 
 class TimestepContractError(ValueError):
@@ -108,6 +110,7 @@ class World:
         self.robots = {name: RobotHandles.from_model(model, name) for name in layout.robots}
         self._renderers: dict[tuple[int, int], mujoco.Renderer] = {}
         self._state_spec = mujoco.mjtState.mjSTATE_INTEGRATION
+        self._warning_number = self.data.warning.number  # a view of MjData's counters
         self._grasp_welds = np.array(
             [i for i in range(model.neq) if model.equality(i).name.startswith("grasp/")]
         )
@@ -181,6 +184,15 @@ class World:
         bad-qacc warning counters grew since the last check (MuJoCo resets the data when it
         sees a bad acceleration, so the counters are the only trace left).
         """
+        number = self._warning_number
+        seen = self._warnings_seen
+        if (  # fast path of every stable step: no counter moved (scalar reads, no arrays)
+            number[_BAD_QPOS] == seen[0]
+            and number[_BAD_QVEL] == seen[1]
+            and number[_BAD_QACC] == seen[2]
+        ):
+            self._check_finite()
+            return
         counts = self._warning_counts()
         if np.any(counts > self._warnings_seen):
             grown = [
@@ -195,6 +207,13 @@ class World:
                 f"MuJoCo reported an unstable state at t={self.time_s:.4f} s: {', '.join(grown)}"
             )
         self._warnings_seen = counts
+        self._check_finite()
+
+    def _check_finite(self) -> None:
+        """Raise :class:`UnstablePhysicsError` on a non-finite qpos or qvel."""
+        data = self.data
+        if math.isfinite(data.qpos.sum()) and math.isfinite(data.qvel.sum()):
+            return
         for field in ("qpos", "qvel"):
             values = getattr(self.data, field)
             if not np.isfinite(values.sum()):
