@@ -8,21 +8,36 @@ the coupling. Model compilation is excluded.
 
 from __future__ import annotations
 
+import contextlib
 import os
 import statistics
 import time
+from collections.abc import Iterator
 from pathlib import Path
 
 from gocfdr_des.scenario.loader import load_scenario
 
+TARGET_REAL_TIME_FACTOR = 50.0
+"""Median simulated seconds per wall second of a coupled two-arm GoC episode (issue 10)."""
+TARGET_BARE_RATIO = 0.9
+"""Coupled over bare-physics real-time factor (issue 10)."""
 
-def _pin_one_core() -> str:
+
+@contextlib.contextmanager
+def _one_core() -> Iterator[str]:
+    """Pin this process to one core while the block runs (the affinity is restored after,
+    so that benchmarks run later, and their worker processes, get every core again)."""
     try:
-        core = min(os.sched_getaffinity(0))
+        cores = os.sched_getaffinity(0)
+        core = min(cores)
         os.sched_setaffinity(0, {core})
-        return f"pinned to core {core}"
     except (AttributeError, OSError):  # not on Linux
-        return "not pinned"
+        yield "not pinned"
+        return
+    try:
+        yield f"pinned to core {core}"
+    finally:
+        os.sched_setaffinity(0, cores)
 
 
 def _bare_physics_rtf(task: str, seed: int) -> float:
@@ -40,30 +55,48 @@ def _bare_physics_rtf(task: str, seed: int) -> float:
 def cosim_benchmark(scenario: Path, seeds: int = 3) -> str:
     from gocfdr_des.studies.cosim.point import run_episode_row
 
-    pinned = _pin_one_core()
     loaded = load_scenario(scenario, ["replications.count=1"])
-    lines = [
-        f"benchmark: co-simulation real-time factor (simulated s / wall s, {pinned}, "
-        "model build excluded)"
-    ]
-    for point in loaded.points:
-        fdr = point.spec.fdr
-        assert fdr is not None
-        if fdr.framework != "goc" or fdr.task == "workpiece_sorting":
-            continue
-        coupled, bare = [], []
-        for replication in range(seeds):
-            timing: dict[str, float] = {}
-            row, _ = run_episode_row(point.spec, replication, {"point": point.index}, timing=timing)
-            coupled.append(timing["real_time_factor"])
-            bare.append(_bare_physics_rtf(fdr.task, int(row["seed"])))
-        lines.append(
-            f"{fdr.task:20s} coupled GoC episode with faults: median "
-            f"{statistics.median(coupled):5.1f}x "
-            f"(min {min(coupled):5.1f}x); bare physics: median {statistics.median(bare):5.1f}x; "
-            f"ratio {statistics.median(coupled) / statistics.median(bare):.2f} (target >= 20x)"
-        )
+    with _one_core() as pinned:
+        lines = [
+            f"benchmark: co-simulation real-time factor (simulated s / wall s, {pinned}, "
+            f"model build excluded, {seeds} seeds)"
+        ]
+        for point in loaded.points:
+            fdr = point.spec.fdr
+            assert fdr is not None
+            if fdr.framework != "goc" or fdr.task == "workpiece_sorting":
+                continue
+            coupled, bare = [], []
+            for replication in range(seeds):
+                timing: dict[str, float] = {}
+                base = {"point": point.index}
+                row, _ = run_episode_row(point.spec, replication, base, timing=timing)
+                coupled.append(timing["real_time_factor"])
+                bare.append(_bare_physics_rtf(fdr.task, int(row["seed"])))
+            median, ratio = (
+                statistics.median(coupled),
+                statistics.median(coupled) / statistics.median(bare),
+            )
+            lines.append(
+                f"{fdr.task:20s} coupled GoC episode with faults: median {median:5.1f}x "
+                f"(min {min(coupled):5.1f}x; target >= {TARGET_REAL_TIME_FACTOR:g}x: "
+                f"{_verdict(median >= TARGET_REAL_TIME_FACTOR)}); bare physics: median "
+                f"{statistics.median(bare):5.1f}x; ratio {ratio:.2f} "
+                f"(target >= {TARGET_BARE_RATIO:g}: {_verdict(ratio >= TARGET_BARE_RATIO)})"
+            )
+        lines.append(f"({_load_average()} at the end)")
     return "\n".join(lines)
+
+
+def _verdict(met: bool) -> str:
+    return "met" if met else "missed"
+
+
+def _load_average() -> str:
+    try:
+        return "load average {:.2f} {:.2f} {:.2f}".format(*os.getloadavg())
+    except OSError:
+        return "load average n/a"
 
 
 def twin_benchmark(repeats: int = 50) -> str:
