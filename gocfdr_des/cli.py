@@ -212,9 +212,24 @@ def _cmd_batch(args: argparse.Namespace) -> int:
 
 
 def _cmd_bench(args: argparse.Namespace) -> int:
-    from gocfdr_des.bench.suite import run_all_benchmarks
+    from gocfdr_des.bench.suite import BENCHMARK_NAMES, iter_benchmarks
 
-    print(run_all_benchmarks(args.simulated_s, args.repeats, args.large))
+    only = args.only or []
+    unknown = [name for name in only if name not in BENCHMARK_NAMES]
+    if unknown:
+        raise ScenarioError(
+            f"unknown benchmark {', '.join(map(repr, unknown))}; expected one of "
+            f"{', '.join(BENCHMARK_NAMES)}",
+            path="--only",
+        )
+    if args.sweep_runs < 1:
+        raise ScenarioError(
+            f"--sweep-runs {args.sweep_runs} must be at least 1", path="--sweep-runs"
+        )
+    for index, text in enumerate(
+        iter_benchmarks(args.simulated_s, args.repeats, args.large, only, args.sweep_runs)
+    ):
+        print(("\n" if index else "") + text, flush=True)
     return EXIT_OK
 
 
@@ -336,6 +351,18 @@ def build_parser() -> argparse.ArgumentParser:
         "--large",
         action="store_true",
         help="also time the 100-point x 1000-replication fading sweep (minutes)",
+    )
+    p.add_argument(
+        "--only",
+        nargs="+",
+        metavar="NAME",
+        help="run only these benchmarks: pipeline, cell, sweep, cosim, twin, large",
+    )
+    p.add_argument(
+        "--sweep-runs",
+        type=int,
+        default=8,
+        help="runs of the 1- against 2-worker sweep (default 8; the target holds in every run)",
     )
     p.set_defaults(func=_cmd_bench)
     return parser

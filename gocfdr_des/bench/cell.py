@@ -1,4 +1,4 @@
-"""Benchmarks of the fading multi-UE cell and of sweep parallelism (``gocfdr bench``).
+"""Benchmarks of the fading multi-UE cell and of the sweep at scale (``gocfdr bench``).
 
 - Cell: the shipped ``factory_cell`` scenario's 8 UEs running ``local_motion`` with every
   frame on the fault path (4 UE stages, then a 0.49 MB edge-point upload over the shared,
@@ -6,7 +6,8 @@
   skip-while-busy admission, 8 UE resources, and a shared radio written the plain way, one
   FIFO transfer at a time with one ``timeout`` per coherence block. Events are counted
   from SimPy's event-id counter.
-- Sweep: the same sweep with 1 worker and with 2 workers (processes), side by side.
+- Large sweep: the 100-point x 1000-replication fading sweep on every worker (the 1 vs 2
+  worker speed-up is :mod:`gocfdr_des.bench.sweep`).
 """
 
 from __future__ import annotations
@@ -134,32 +135,6 @@ def cell_benchmark(scenario_path: Path, duration_s: float = 120.0, repeats: int 
         f"simulated time per wall second {rates['des'][1] / rates['bare'][1]:.3f}"
     )
     return "\n".join(lines)
-
-
-def sweep_speedup_benchmark(scenario_path: Path, overrides: list[str]) -> str:
-    from gocfdr_des.studies.run import run
-
-    walls = {}
-    for label, executor, workers in (
-        ("serial", "serial", None),
-        (1, "processes", 1),
-        (2, "processes", 2),
-    ):
-        scenario = load_scenario(scenario_path, overrides)
-        start = time.perf_counter()
-        run(scenario, None, progress=False, executor=executor, workers=workers)
-        walls[label] = time.perf_counter() - start
-    points = len(load_scenario(scenario_path, overrides).points)
-    return "\n".join(
-        [
-            f"benchmark: sweep of {points} points ({Path(scenario_path).name}, "
-            f"{' '.join(overrides)})",
-            f"in-process (serial executor)  wall {walls['serial']:7.2f} s",
-            f"1 worker   wall {walls[1]:7.2f} s",
-            f"2 workers  wall {walls[2]:7.2f} s",
-            f"speed-up {walls[1] / walls[2]:.2f}x (target >= 1.7x)",
-        ]
-    )
 
 
 def large_sweep_benchmark(scenario_path: Path, workers: int | None = None) -> str:

@@ -1,28 +1,66 @@
 """Every benchmark of reports/BENCHMARKS.md in one run (``gocfdr bench``), each ratio measured
-side by side in the same process."""
+side by side in the same process; ``gocfdr bench --only NAME ...`` runs the named ones."""
 
 from __future__ import annotations
 
-from gocfdr_des.bench import cell, cosim, pipeline
+from collections.abc import Callable, Iterator, Sequence
+
+from gocfdr_des.bench import cell, cosim, pipeline, sweep
 from gocfdr_des.bench.scenarios import shipped_scenario
 
-SWEEP_OVERRIDES = [
-    "replications.count=200",
-    "sweep.grid.channel.uplink.bandwidth={logspace: {start: 5 MHz, stop: 1 GHz, num: 16}}",
-]
+SWEEP_OVERRIDES = sweep.SWEEP_OVERRIDES
 
 
-def run_all_benchmarks(simulated_s: float, repeats: int, large: bool) -> str:
-    """Every benchmark of BENCHMARKS.md, each ratio measured side by side."""
-    parts = [
-        pipeline.run_benchmark(simulated_s=simulated_s, repeats=repeats),
-        cell.cell_benchmark(shipped_scenario("examples/factory_cell.yaml"), repeats=repeats),
-        cell.sweep_speedup_benchmark(
-            shipped_scenario("examples/fading_sweep.yaml"), SWEEP_OVERRIDES
+def _benchmarks(simulated_s: float, repeats: int, sweep_runs: int) -> dict[str, Callable[[], str]]:
+    """The benchmarks by name, in the order ``gocfdr bench`` runs them."""
+    return {
+        "pipeline": lambda: pipeline.run_benchmark(simulated_s=simulated_s, repeats=repeats),
+        "cell": lambda: cell.cell_benchmark(
+            shipped_scenario("examples/factory_cell.yaml"), repeats=repeats
         ),
-    ]
-    parts.append(cosim.cosim_benchmark(shipped_scenario("paper/cosim_task_level.yaml")))
-    parts.append(cosim.twin_benchmark())
-    if large:
-        parts.append(cell.large_sweep_benchmark(shipped_scenario("bench/fading_100x1000.yaml")))
-    return "\n\n".join(parts)
+        "sweep": lambda: sweep.sweep_speedup_benchmark(
+            shipped_scenario("examples/fading_sweep.yaml"), SWEEP_OVERRIDES, runs=sweep_runs
+        ),
+        "cosim": lambda: cosim.cosim_benchmark(shipped_scenario("paper/cosim_task_level.yaml")),
+        "twin": cosim.twin_benchmark,
+        "large": lambda: cell.large_sweep_benchmark(shipped_scenario("bench/fading_100x1000.yaml")),
+    }
+
+
+BENCHMARK_NAMES = ("pipeline", "cell", "sweep", "cosim", "twin", "large")
+"""What ``--only`` accepts; ``large`` (minutes) runs only with ``--large`` or ``--only``."""
+
+
+def iter_benchmarks(
+    simulated_s: float,
+    repeats: int,
+    large: bool,
+    only: Sequence[str] = (),
+    sweep_runs: int = sweep.SWEEP_RUNS,
+) -> Iterator[str]:
+    """The report of every benchmark of BENCHMARKS.md (or of those named in ``only``), one
+    at a time as each finishes, each ratio measured side by side."""
+    benchmarks = _benchmarks(simulated_s, repeats, sweep_runs)
+    unknown = [name for name in only if name not in benchmarks]
+    if unknown:
+        raise ValueError(
+            f"unknown benchmark {', '.join(map(repr, unknown))}; expected one of "
+            f"{', '.join(BENCHMARK_NAMES)}"
+        )
+    if only:
+        names = [name for name in BENCHMARK_NAMES if name in only]
+    else:
+        names = [name for name in BENCHMARK_NAMES if name != "large" or large]
+    for name in names:
+        yield benchmarks[name]()
+
+
+def run_all_benchmarks(
+    simulated_s: float,
+    repeats: int,
+    large: bool,
+    only: Sequence[str] = (),
+    sweep_runs: int = sweep.SWEEP_RUNS,
+) -> str:
+    """:func:`iter_benchmarks` joined into one text."""
+    return "\n\n".join(iter_benchmarks(simulated_s, repeats, large, only, sweep_runs))

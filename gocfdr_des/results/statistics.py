@@ -43,6 +43,7 @@ before summarising).
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -148,8 +149,13 @@ _TIE_REL = 1e-10
 """Relative tolerance within which a binomial tail counts as equal to ``alpha/2``."""
 
 
+@functools.lru_cache(maxsize=4096)
 def _order_statistic_ranks(n: int, q: float, confidence: float) -> tuple[int | None, int | None]:
-    """1-based ranks ``(l, u)`` of the equal-tailed interval; ``None`` where none exists."""
+    """1-based ranks ``(l, u)`` of the equal-tailed interval; ``None`` where none exists.
+
+    A pure function of its arguments, cached: the groups of a sweep table mostly share ``n``,
+    and each call evaluates two binomial tails over ``n`` ranks.
+    """
     # a tail within rounding of alpha/2 counts as equal to it (module docstring)
     tail = 0.5 * (1.0 - confidence) * (1.0 + _TIE_REL)
     ranks = np.arange(1, n + 1)

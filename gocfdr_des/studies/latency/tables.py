@@ -207,8 +207,9 @@ def des_thresholds(
     }
     one_per_rep = bool((ends.groupby(["scheme", "point", "replication"]).size() == 1).all())
     cube: dict[tuple[str, int], dict[int, np.ndarray]] = {}
-    for (scheme, point, rep), frame in ends.groupby(["scheme", "point", "replication"]):
-        cube.setdefault((scheme, point), {})[rep] = frame["latency_ms"].to_numpy()
+    if not one_per_rep:  # only then read per group (a Python loop over every replication)
+        for (scheme, point, rep), frame in ends.groupby(["scheme", "point", "replication"]):
+            cube.setdefault((scheme, point), {})[rep] = frame["latency_ms"].to_numpy()
 
     all_reps = np.sort(ends["replication"].unique())
     matrices = {}
