@@ -2,13 +2,14 @@
 
 from __future__ import annotations
 
+import functools
 import itertools
 
 import numpy as np
 import pytest
 
 from gocfdr_des.cosim.detection import detect_motion_fault, detect_task_fault
-from gocfdr_des.cosim.episode import run_episode, run_nominal
+from gocfdr_des.cosim.episode import EpisodeResult, run_episode, run_nominal
 from gocfdr_des.cosim.faults import ExternalDisturbance, ObjectDrop, PlacementNoise, make_fault
 from gocfdr_des.cosim.scene_graph import SceneGraph
 from gocfdr_des.cosim.task.initial_state import make_world
@@ -17,11 +18,18 @@ from gocfdr_des.cosim.task.specs import TASK_NAMES, task_spec
 from gocfdr_des.cosim.triplets import Triplet
 
 
+@functools.cache
+def _nominal(task: str, seed: int) -> EpisodeResult:
+    """One run of a nominal plan per (task, seed) in this module (a determinism test runs
+    the same episode again and compares)."""
+    return run_nominal(task, seed)
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("task", TASK_NAMES)
 @pytest.mark.parametrize("seed", [0, 1, 2])
 def test_nominal_plan_succeeds(task: str, seed: int) -> None:
-    result = run_nominal(task, seed)
+    result = _nominal(task, seed)
     assert result.success, result.reasons
     assert all(step.status == "done" for step in result.steps)
 
@@ -41,11 +49,12 @@ def test_two_arm_plans_use_both_arms_one_at_a_time() -> None:
 
 @pytest.mark.slow
 def test_same_seed_gives_the_same_trajectory() -> None:
-    first = run_nominal("grocery_packing", 5)
-    second = run_nominal("grocery_packing", 5)
+    first = _nominal("grocery_packing", 0)  # the run of test_nominal_plan_succeeds
+    second = run_nominal("grocery_packing", 0)  # a second, fresh run of the same seed
+    assert second is not first
     np.testing.assert_array_equal(first.final_qpos, second.final_qpos)
-    other = make_world("grocery_packing", 6).data.qpos
-    assert not np.array_equal(make_world("grocery_packing", 5).data.qpos, other)
+    other = make_world("grocery_packing", 1).data.qpos
+    assert not np.array_equal(make_world("grocery_packing", 0).data.qpos, other)
 
 
 @pytest.mark.slow
