@@ -48,7 +48,13 @@ def test_shipped_scenario_reproduces_its_committed_report(path, tmp_path) -> Non
     cap = [] if scenario.spec.replications.count <= limit else [f"replications.count={limit}"]
     if kind == "cosim" and scenario.name != "cosim_task_level":
         cap.append("cosim.render.episodes=0")  # one scenario's media are enough to check
-    executor = {"executor": "serial"} if kind == "cosim" else {"workers": 2}
+    elif kind == "cosim":  # rendered on the CPU: small frames, one a second, are enough
+        cap += ["cosim.render.width=128", "cosim.render.height=96", "cosim.render.gif_fps=1"]
+    # the committed reports ran on the process pool: one co-simulation scenario runs serial
+    # (executor invariance of the cosim kind), the other on 2 workers like the others (half
+    # the wall time of its 9 MuJoCo points on 2 cores)
+    serial = kind == "cosim" and scenario.name == "cosim_task_level"
+    executor = {"executor": "serial"} if serial else {"workers": 2}
     out = tmp_path / "run"
     run(load_scenario(path, cap), out, progress=False, **executor)
     assert (out / "report.md").is_file()
