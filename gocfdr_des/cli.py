@@ -338,6 +338,10 @@ def build_parser() -> argparse.ArgumentParser:
         help="also time the 100-point x 1000-replication fading sweep (minutes)",
     )
     p.set_defaults(func=_cmd_bench)
+
+    from gocfdr_des.slm.cli import add_slm_parser
+
+    add_slm_parser(sub)
     return parser
 
 

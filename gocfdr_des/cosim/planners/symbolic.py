@@ -37,7 +37,7 @@ from gocfdr_des.cosim.twin import (
     table_top_z_m,
 )
 
-__all__ = ["RecoveryInfeasibleError", "SymbolicReplanner"]
+__all__ = ["RecoveryInfeasibleError", "SymbolicReplanner", "task_jobs"]
 
 AT_REST_TOL_M = 0.03
 """An arm whose TCP is farther than this from its rest pose is out in the workspace."""
@@ -92,7 +92,7 @@ class _Dest:
     aside: bool
 
 
-def _jobs(world: World, task: str, plan: Sequence[PlanStep]) -> list[_Job]:
+def task_jobs(world: World, task: str, plan: Sequence[PlanStep]) -> list[_Job]:
     """The task's placements with the targets of the plan's place motions."""
     arms = {r: Arm(world, r) for r in world.robots}
     places: dict[str, tuple[int, Place]] = {}
@@ -126,7 +126,7 @@ class _TaskRecovery:
         self.world = world
         self.ctx = context
         self.layout = world.layout
-        self.jobs = _jobs(world, context.task, context.plan)
+        self.jobs = task_jobs(world, context.task, context.plan)
         self.job_of = {j.obj: j for j in self.jobs}
         self.multi_arm = len(self.layout.robots) > 1
         self.table_z_m = table_top_z_m(world)

@@ -1,0 +1,291 @@
+"""Held-out evaluation of the recovery SLM (paper Sec. V-D: 92 % / 72 % / about 92 %).
+
+``gocfdr slm eval --data DIR --out OUT`` takes the first-round GoC task-level prompts of the
+test split (one per test episode; scenes never seen in training), answers each with the
+base SmolLM2 (no fine-tune), the LoRA SmolLM2 and the teacher, each with and without
+decoding constrained to the command's JSON Schema (:mod:`.decoding`), and reports per
+variant: output validity (parses, schema-valid, passes the digital twin's check), exact
+agreement with the teacher's command (the same action list), and success when the command
+is executed in the co-simulation: the episode of that scene is re-run to its stop with the
+answer as the recovery command of its one attempt (``fdr.max_attempts = 1``, so nothing
+else can rescue it) and the task's success check decides. Intervals are 95 % Wilson score
+intervals. Answers that are identical share one co-simulated episode.
+"""
+
+from __future__ import annotations
+
+import json
+import time
+from dataclasses import asdict, dataclass
+from pathlib import Path
+from typing import Any
+
+from tqdm import tqdm
+
+from gocfdr_des.slm.command import check_command, command_schema
+from gocfdr_des.slm.dataset import point_spec
+
+__all__ = ["EvalConfig", "evaluate", "wilson_interval"]
+
+PAPER_SUCCESS = {"base (no distillation)": 0.72, "LoRA distilled": 0.92, "teacher": 0.92}
+"""The paper's Sec. V-D task-level success rates, for the comparison column only."""
+
+
+def wilson_interval(successes: int, n: int, z: float = 1.959964) -> tuple[float, float]:
+    """The Wilson score interval of a binomial proportion (Wilson 1927)."""
+    if n == 0:
+        return (0.0, 1.0)
+    p = successes / n
+    denom = 1 + z * z / n
+    centre = (p + z * z / (2 * n)) / denom
+    half = z * ((p * (1 - p) / n + z * z / (4 * n * n)) ** 0.5) / denom
+    return (max(0.0, centre - half), min(1.0, centre + half))
+
+
+@dataclass(frozen=True)
+class EvalConfig:
+    prompts: int = 16
+    max_new_tokens: int = 120
+    seed: int = 0
+
+
+def test_prompts(data: Path, count: int) -> list[dict[str, Any]]:
+    """The first-round GoC task-level rows of the test split, one per episode."""
+    rows = [json.loads(x) for x in (data / "test.jsonl").read_text().splitlines() if x.strip()]
+    seen, out = set(), []
+    for r in rows:
+        key = (r["task"], r["replication"])
+        if (
+            r["framework"] == "goc"
+            and r["level"] == "task"
+            and r["attempt"] == 1
+            and key not in seen
+        ):
+            seen.add(key)
+            out.append(r)
+    return out[:count]
+
+
+def _scene(task: str):
+    from gocfdr_des.cosim.physics.world import World
+    from gocfdr_des.cosim.task.specs import task_spec
+
+    return World.from_scene(task_spec(task).scene, 0.01)
+
+
+def run_with_command(row: dict[str, Any], text: str | None) -> dict[str, Any]:
+    """Re-run the row's episode with ``text`` as its one recovery command (None: the
+    teacher); returns success, the twin's verdict on the command at the stop, and reasons."""
+    from gocfdr_des.cosim.bridge import CosimEpisode, EpisodeConfig
+    from gocfdr_des.slm.recovery import ModelRecovery
+    from gocfdr_des.studies.cosim.point import episode_draws, framework_plan_for
+
+    spec = point_spec("task", row["task"], ("fdr.max_attempts=1",))
+    draws = episode_draws(spec, row["replication"])
+    assert draws.seed == row["scene_seed"] and spec.fdr is not None
+    episode = CosimEpisode(
+        EpisodeConfig.from_spec(spec), framework_plan_for(spec, draws.fault_kind), draws
+    )
+    prompts: list[str] = []
+    if text is not None:
+
+        def commander(prompt: str, schema: dict) -> str:
+            prompts.append(prompt)
+            return text
+
+        episode.recovery = ModelRecovery(
+            episode,
+            draws.streams.planner,
+            draws.streams.attempt,
+            spec.fdr,
+            draws.fault_kind,
+            commander,
+            retries=0,
+            teacher_fallback=False,
+        )
+    result = episode.run()
+    return {
+        "success": bool(result.success),
+        "reasons": list(result.reasons),
+        "prompt_matches": (prompts[0] == row["instruction"]) if prompts else None,
+    }
+
+
+def _generate_all(model, tokenizer, rows, constraint, config: EvalConfig, desc: str):
+    from gocfdr_des.slm.student import generate
+
+    out = []
+    for row in tqdm(rows, desc=desc, unit="prompt"):
+        proc = constraint.processor(command_schema(_scene(row["task"]))) if constraint else None
+        gen = generate(
+            model,
+            tokenizer,
+            row["instruction"],
+            max_new_tokens=config.max_new_tokens,
+            logits_processor=proc,
+        )
+        out.append({"text": gen.text, "tokens": gen.tokens, "wall_s": gen.wall_s})
+    return out
+
+
+def _context_at_stop(row: dict[str, Any]):
+    """The world and recovery context of the row's episode at its first stop."""
+    from gocfdr_des.cosim.bridge import CosimEpisode, EpisodeConfig
+    from gocfdr_des.cosim.physics_recovery import PhysicsRecovery
+    from gocfdr_des.studies.cosim.point import episode_draws, framework_plan_for
+
+    spec = point_spec("task", row["task"])
+    draws = episode_draws(spec, row["replication"])
+    episode = CosimEpisode(
+        EpisodeConfig.from_spec(spec), framework_plan_for(spec, draws.fault_kind), draws
+    )
+    captured: dict[str, Any] = {}
+
+    class _Stop(PhysicsRecovery):
+        def propose(self, protocol, attempt):
+            captured["context"] = self._open.context
+            episode.done.succeed()  # the run ends before physics steps again
+            return (yield from super().propose(protocol, attempt))
+
+    episode.recovery = _Stop(episode, draws.streams.planner, draws.streams.attempt)
+    episode.run()
+    return episode.world, captured["context"]
+
+
+def evaluate(data: Path, adapter: Path | None, out: Path, config: EvalConfig = EvalConfig()) -> str:
+    """Run the evaluation; writes ``results.json``, ``answers.jsonl`` and ``report.md``."""
+    from gocfdr_des.slm.decoding import SchemaConstraint
+    from gocfdr_des.slm.student import load_base
+
+    out.mkdir(parents=True, exist_ok=True)
+    rows = test_prompts(data, config.prompts)
+    model, tok = load_base()
+    constraint = SchemaConstraint(tok, vocab_size=model.config.vocab_size)
+    answers: dict[str, list[dict[str, Any]]] = {}
+    t0 = time.perf_counter()
+    for cons in (False, True):
+        answers[f"base{'+constrained' if cons else ''}"] = _generate_all(
+            model, tok, rows, constraint if cons else None, config, f"base cons={cons}"
+        )
+    if adapter is not None:
+        from peft import PeftModel
+
+        lora = PeftModel.from_pretrained(model, str(adapter))
+        lora.eval()
+        for cons in (False, True):
+            answers[f"lora{'+constrained' if cons else ''}"] = _generate_all(
+                lora, tok, rows, constraint if cons else None, config, f"lora cons={cons}"
+            )
+    generation_s = time.perf_counter() - t0
+    answers["teacher"] = [{"text": r["output"], "tokens": 0, "wall_s": 0.0} for r in rows]
+    contexts = [_context_at_stop(r) for r in tqdm(rows, desc="contexts at stop", unit="ep")]
+    cache: dict[tuple[int, str], dict[str, Any]] = {}
+    results: dict[str, Any] = {}
+    with (out / "answers.jsonl").open("w") as fh:
+        for variant, gens in answers.items():
+            counts = {"parses": 0, "schema_valid": 0, "twin_ok": 0, "agree": 0, "success": 0}
+            for k, (row, gen) in enumerate(zip(rows, gens, strict=True)):
+                world, context = contexts[k]
+                check = check_command(world, context, gen["text"])
+                agree = (
+                    check.parses
+                    and check.schema_valid
+                    and list(check.actions) == json.loads(row["output"])["plan"]
+                )
+                success = False
+                if check.valid:
+                    key = (k, json.dumps(list(check.actions)))
+                    if key not in cache:
+                        cache[key] = run_with_command(row, gen["text"])
+                    success = cache[key]["success"]
+                for name, ok in (
+                    ("parses", check.parses),
+                    ("schema_valid", check.schema_valid),
+                    ("twin_ok", check.valid),
+                    ("agree", agree),
+                    ("success", success),
+                ):
+                    counts[name] += int(ok)
+                fh.write(
+                    json.dumps(
+                        {
+                            "variant": variant,
+                            "task": row["task"],
+                            "replication": row["replication"],
+                            **gen,
+                            "check": check.reason,
+                            "agree": agree,
+                            "success": success,
+                        }
+                    )
+                    + "\n"
+                )
+            n = len(rows)
+            results[variant] = {
+                "n": n,
+                **{
+                    name: {"k": c, "rate": c / n, "wilson95": wilson_interval(c, n)}
+                    for name, c in counts.items()
+                },
+                "tokens_per_s": (
+                    sum(g["tokens"] for g in gens) / max(sum(g["wall_s"] for g in gens), 1e-9)
+                )
+                if variant != "teacher"
+                else None,
+            }
+    summary = {
+        "config": asdict(config),
+        "adapter": str(adapter),
+        "prompts": len(rows),
+        "generation_s": round(generation_s, 1),
+        "results": results,
+    }
+    (out / "results.json").write_text(json.dumps(summary, indent=1))
+    report = _report(summary)
+    (out / "report.md").write_text(report)
+    return report
+
+
+def _fmt(entry: dict[str, Any], n: int) -> str:
+    """``k/n rate % [lo, hi]`` of one count."""
+    lo, hi = entry["wilson95"]
+    return f"{entry['k']}/{n} {100 * entry['rate']:.0f} % [{100 * lo:.0f}, {100 * hi:.0f}]"
+
+
+def ordering_appears(base: float, lora: float, teacher: float) -> bool:
+    """The paper's ordering: the base SLM below the distilled one, which reaches the
+    teacher's rate within the resolution of one prompt in ten (Sec. V-D: 72 % < 92 % ~ 92 %)."""
+    return base < lora and lora >= teacher - 0.1
+
+
+def _report(summary: dict[str, Any]) -> str:
+    res = summary["results"]
+    lines = [
+        f"# SLM recovery evaluation ({summary['prompts']} held-out GoC task-level prompts)",
+        "",
+        "Rates with 95 % Wilson intervals. Validity: parses / schema-valid / passes the twin's "
+        "check; agreement: the teacher's exact action list; success: the command executed in the "
+        "co-simulation as the episode's one recovery attempt.",
+        "",
+        "| variant | parses | schema-valid | twin-valid | agrees with teacher | success "
+        "| tokens/s |",
+        "| --- | --- | --- | --- | --- | --- | --- |",
+    ]
+    names = ("parses", "schema_valid", "twin_ok", "agree", "success")
+    for variant, r in res.items():
+        cells = [_fmt(r[c], r["n"]) for c in names]
+        tps = f"{r['tokens_per_s']:.1f}" if r["tokens_per_s"] else "-"
+        lines.append(f"| {variant} | " + " | ".join(cells) + f" | {tps} |")
+    paper = ", ".join(f"{k} {100 * v:.0f} %" for k, v in PAPER_SUCCESS.items())
+    lines += ["", f"Paper (Sec. V-D) task-level success: {paper}.", ""]
+    s = {v: res[v]["success"]["rate"] for v in res}
+    for cons in ("", "+constrained"):
+        b, lr, t = s.get("base" + cons), s.get("lora" + cons), s["teacher"]
+        if b is None or lr is None:
+            continue
+        verdict = "appears" if ordering_appears(b, lr, t) else "does not appear"
+        lines.append(
+            f"- decoding {'constrained' if cons else 'free'}: base {100 * b:.0f} %, LoRA "
+            f"{100 * lr:.0f} %, teacher {100 * t:.0f} %: the paper's ordering {verdict}"
+        )
+    return "\n".join(lines) + "\n"

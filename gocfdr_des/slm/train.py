@@ -1,0 +1,230 @@
+"""LoRA distillation of the teacher's recovery commands into the student (paper Sec. IV-D).
+
+``gocfdr slm train --data DIR --out RUN`` fine-tunes SmolLM2-135M-Instruct with a peft LoRA
+adapter on the GoC task-level rows of the dataset's train split (prompt as the user turn of
+the chat template, the teacher's command as the assistant turn; the loss is on the answer's
+tokens only). Seeded (``torch.manual_seed`` and a ``slm / train / order`` numpy stream for
+the order of the examples), with a tqdm bar, a checkpoint every ``checkpoint_every`` steps
+(adapter, optimiser, step, loss log) that a rerun resumes from, and an optional wall-clock
+budget (``max_minutes``) after which it stops at a checkpoint. CPU by default, CUDA when
+present. The final adapter goes to ``RUN/adapter``; ``RUN/loss.csv`` is the loss curve.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import time
+from dataclasses import asdict, dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from tqdm import tqdm
+
+from gocfdr_des.rng import stream
+from gocfdr_des.slm.student import chat_prompt
+
+__all__ = ["TrainConfig", "encode_example", "load_rows", "train", "train_step"]
+
+
+@dataclass(frozen=True)
+class TrainConfig:
+    """Optimisation and adapter settings."""
+
+    steps: int = 300
+    batch_size: int = 2
+    learning_rate: float = 1e-3
+    lora_rank: int = 8
+    lora_alpha: int = 16
+    lora_dropout: float = 0.0
+    target_modules: tuple[str, ...] = ("q_proj", "k_proj", "v_proj", "o_proj")
+    max_tokens: int = 512
+    seed: int = 0
+    checkpoint_every: int = 25
+    max_minutes: float | None = None
+    framework: str = "goc"
+    level: str = "task"
+
+
+def load_rows(path: Path, framework: str = "goc", level: str = "task") -> list[dict[str, Any]]:
+    """The Alpaca rows of one split file for ``framework`` at ``level``."""
+    rows = [json.loads(line) for line in path.read_text().splitlines() if line.strip()]
+    return [r for r in rows if r["framework"] == framework and r["level"] == level]
+
+
+def encode_example(tokenizer, row: dict[str, Any], max_tokens: int) -> tuple[list[int], list[int]]:
+    """Token ids and labels (-100 on the prompt) of one row."""
+    prompt_ids = tokenizer(chat_prompt(tokenizer, row["instruction"]), add_special_tokens=False)[
+        "input_ids"
+    ]
+    answer_ids = tokenizer(row["output"], add_special_tokens=False)["input_ids"]
+    answer_ids = [*answer_ids, tokenizer.eos_token_id]
+    ids = (prompt_ids + answer_ids)[-max_tokens:]
+    labels = ([-100] * len(prompt_ids) + answer_ids)[-max_tokens:]
+    return ids, labels
+
+
+def _batch(examples: list[tuple[list[int], list[int]]], pad_id: int, device: str):
+    import torch
+
+    width = max(len(ids) for ids, _ in examples)
+    ids = torch.full((len(examples), width), pad_id, dtype=torch.long)
+    labels = torch.full((len(examples), width), -100, dtype=torch.long)
+    mask = torch.zeros((len(examples), width), dtype=torch.long)
+    for k, (i, lab) in enumerate(examples):
+        ids[k, : len(i)] = torch.tensor(i)
+        labels[k, : len(lab)] = torch.tensor(lab)
+        mask[k, : len(i)] = 1
+    return ids.to(device), labels.to(device), mask.to(device)
+
+
+def train_step(model, optimizer, examples, pad_id: int, device: str) -> float:
+    """One optimiser step on ``examples``; returns the loss before the step."""
+    model.train()
+    ids, labels, mask = _batch(examples, pad_id, device)
+    loss = model(input_ids=ids, attention_mask=mask, labels=labels).loss
+    optimizer.zero_grad()
+    loss.backward()
+    optimizer.step()
+    return float(loss.detach())
+
+
+def lora_model(model, config: TrainConfig):
+    """``model`` wrapped with a fresh LoRA adapter."""
+    from peft import LoraConfig, get_peft_model
+
+    lora = LoraConfig(
+        r=config.lora_rank,
+        lora_alpha=config.lora_alpha,
+        lora_dropout=config.lora_dropout,
+        target_modules=list(config.target_modules),
+        task_type="CAUSAL_LM",
+    )
+    return get_peft_model(model, lora)
+
+
+def _eval_loss(model, examples, pad_id: int, device: str) -> float:
+    import torch
+
+    model.eval()
+    losses = []
+    with torch.no_grad():
+        for ex in examples:
+            ids, labels, mask = _batch([ex], pad_id, device)
+            losses.append(float(model(input_ids=ids, attention_mask=mask, labels=labels).loss))
+    return float(np.mean(losses)) if losses else float("nan")
+
+
+def train(
+    data: Path,
+    out: Path,
+    config: TrainConfig = TrainConfig(),
+    *,
+    device: str | None = None,
+    model=None,
+    tokenizer=None,
+) -> dict[str, Any]:
+    """Train (or resume) the adapter under ``out``; ``model``/``tokenizer`` default to
+    SmolLM2-135M-Instruct (tests pass a tiny random Llama). Returns the run summary."""
+    import torch
+    from peft import set_peft_model_state_dict
+    from peft.utils import get_peft_model_state_dict
+
+    if device is None:
+        device = "cuda" if torch.cuda.is_available() else "cpu"
+    torch.manual_seed(config.seed)
+    if model is None:
+        from gocfdr_des.slm.student import load_base
+
+        model, tokenizer = load_base(device=device)
+    assert tokenizer is not None
+    model = lora_model(model.to(device), config)
+    rows = load_rows(data / "train.jsonl", config.framework, config.level)
+    val_rows = load_rows(data / "val.jsonl", config.framework, config.level)
+    if not rows:
+        raise ValueError(f"{data / 'train.jsonl'} has no {config.framework} {config.level} rows")
+    examples = [encode_example(tokenizer, r, config.max_tokens) for r in rows]
+    val_examples = [encode_example(tokenizer, r, config.max_tokens) for r in val_rows[:16]]
+    params = [p for p in model.parameters() if p.requires_grad]
+    optimizer = torch.optim.AdamW(params, lr=config.learning_rate)
+    order_rng = stream(config.seed, "slm", "train", "order")
+    order = np.concatenate(
+        [
+            order_rng.permutation(len(examples))
+            for _ in range(config.steps * config.batch_size // len(examples) + 1)
+        ]
+    )
+    out.mkdir(parents=True, exist_ok=True)
+    ckpt = out / "checkpoint"
+    log: list[dict[str, float]] = []
+    step, elapsed_prev = 0, 0.0
+    if (ckpt / "state.pt").exists():
+        state = torch.load(ckpt / "state.pt", weights_only=False)
+        set_peft_model_state_dict(model, state["adapter"])
+        optimizer.load_state_dict(state["optimizer"])
+        step, log, elapsed_prev = state["step"], state["log"], state["elapsed_s"]
+        torch.set_rng_state(state["torch_rng"])
+
+    def save() -> None:
+        ckpt.mkdir(exist_ok=True)
+        state = {
+            "adapter": get_peft_model_state_dict(model),
+            "optimizer": optimizer.state_dict(),
+            "step": step,
+            "log": log,
+            "elapsed_s": elapsed_prev + time.perf_counter() - start,
+            "torch_rng": torch.get_rng_state(),
+        }
+        torch.save(state, ckpt / "state.tmp")
+        (ckpt / "state.tmp").replace(ckpt / "state.pt")
+
+    start = time.perf_counter()
+    stopped_early = False
+    with tqdm(total=config.steps, initial=step, desc="slm train", unit="step") as bar:
+        while step < config.steps:
+            batch = [
+                examples[i]
+                for i in order[step * config.batch_size : (step + 1) * config.batch_size]
+            ]
+            loss = train_step(model, optimizer, batch, tokenizer.pad_token_id, device)
+            step += 1
+            log.append(
+                {
+                    "step": step,
+                    "loss": loss,
+                    "elapsed_s": elapsed_prev + time.perf_counter() - start,
+                }
+            )
+            bar.update(1)
+            bar.set_postfix(loss=f"{loss:.3f}")
+            if step % config.checkpoint_every == 0:
+                save()
+            if (
+                config.max_minutes is not None
+                and elapsed_prev + time.perf_counter() - start > 60 * config.max_minutes
+            ):
+                stopped_early = step < config.steps
+                break
+    save()
+    elapsed_s = elapsed_prev + time.perf_counter() - start
+    model.save_pretrained(str(out / "adapter"))
+    with (out / "loss.csv").open("w", newline="") as fh:
+        writer = csv.DictWriter(fh, fieldnames=["step", "loss", "elapsed_s"])
+        writer.writeheader()
+        writer.writerows(log)
+    summary = {
+        "config": asdict(config),
+        "device": device,
+        "train_rows": len(rows),
+        "steps": step,
+        "stopped_early": stopped_early,
+        "train_s": round(elapsed_s, 1),
+        "steps_per_s": round(step / elapsed_s, 4) if elapsed_s > 0 else None,
+        "first_loss": log[0]["loss"] if log else None,
+        "last_loss_mean10": float(np.mean([r["loss"] for r in log[-10:]])) if log else None,
+        "val_loss": _eval_loss(model, val_examples, tokenizer.pad_token_id, device),
+        "trainable_params": int(sum(p.numel() for p in params)),
+    }
+    (out / "summary.json").write_text(json.dumps(summary, indent=1))
+    return summary

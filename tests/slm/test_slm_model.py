@@ -1,0 +1,145 @@
+"""The SLM stack on a tiny random Llama (no download): a training step lowers the loss, the
+adapter saves and loads, constrained decoding gives schema-valid JSON."""
+
+from __future__ import annotations
+
+import json
+
+import jsonschema
+import pytest
+
+torch = pytest.importorskip("torch")
+transformers = pytest.importorskip("transformers")
+pytest.importorskip("peft")
+
+from gocfdr_des.slm.command import compact_json  # noqa: E402
+from gocfdr_des.slm.train import TrainConfig, encode_example, lora_model, train, train_step  # noqa: E402
+
+SCHEMA = {
+    "type": "object",
+    "properties": {
+        "plan": {
+            "type": "array",
+            "items": {
+                "type": "object",
+                "properties": {
+                    "robot": {"type": "string", "enum": ["arm"]},
+                    "action": {"type": "string", "enum": ["pick", "place", "retreat"]},
+                    "object": {"type": "string", "enum": ["red_workpiece", "cup"]},
+                },
+                "required": ["robot", "action"],
+                "additionalProperties": False,
+            },
+            "maxItems": 4,
+        }
+    },
+    "required": ["plan"],
+    "additionalProperties": False,
+}
+ANSWER = compact_json(
+    {
+        "plan": [
+            {"robot": "arm", "action": "pick", "object": "cup"},
+            {"robot": "arm", "action": "place", "object": "cup"},
+        ]
+    }
+)
+ROW = {"instruction": "### Fault\nan object was dropped\n### Recovery plan\n", "output": ANSWER}
+
+
+@pytest.fixture(scope="module")
+def tiny():
+    """A byte-level BPE tokenizer trained here and a ~1M-parameter random Llama."""
+    from tokenizers import Tokenizer, decoders, models, pre_tokenizers, trainers
+    from transformers import LlamaConfig, LlamaForCausalLM, PreTrainedTokenizerFast
+
+    bpe = Tokenizer(models.BPE())
+    bpe.pre_tokenizer = pre_tokenizers.ByteLevel(add_prefix_space=False)
+    bpe.decoder = decoders.ByteLevel()
+    trainer = trainers.BpeTrainer(
+        vocab_size=400,
+        special_tokens=["<pad>", "<eos>"],
+        initial_alphabet=pre_tokenizers.ByteLevel.alphabet(),
+    )
+    bpe.train_from_iterator([ANSWER, ROW["instruction"], json.dumps(SCHEMA)] * 20, trainer)
+    tok = PreTrainedTokenizerFast(tokenizer_object=bpe, pad_token="<pad>", eos_token="<eos>")
+    torch.manual_seed(0)
+    config = LlamaConfig(
+        vocab_size=len(tok),
+        hidden_size=64,
+        intermediate_size=128,
+        num_hidden_layers=2,
+        num_attention_heads=4,
+        num_key_value_heads=2,
+        max_position_embeddings=256,
+        pad_token_id=tok.pad_token_id,
+        eos_token_id=tok.eos_token_id,
+    )
+    return LlamaForCausalLM(config), tok
+
+
+def test_a_training_step_lowers_the_loss(tiny):
+    model, tok = tiny
+    torch.manual_seed(0)
+    peft_model = lora_model(model, TrainConfig(lora_rank=4))
+    opt = torch.optim.AdamW([p for p in peft_model.parameters() if p.requires_grad], lr=1e-2)
+    batch = [encode_example(tok, ROW, 256)]
+    first = train_step(peft_model, opt, batch, tok.pad_token_id, "cpu")
+    for _ in range(5):
+        last = train_step(peft_model, opt, batch, tok.pad_token_id, "cpu")
+    assert last < first
+    peft_model.unload()  # the fixture's base model stays adapter-free
+
+
+def test_labels_mask_the_prompt(tiny):
+    _, tok = tiny
+    ids, labels = encode_example(tok, ROW, 256)
+    answer = tok(ANSWER, add_special_tokens=False)["input_ids"]
+    assert [x for x in labels if x != -100] == [*answer, tok.eos_token_id]
+    assert len(ids) == len(labels)
+
+
+def test_train_saves_an_adapter_that_loads_and_resumes(tiny, tmp_path):
+    from peft import PeftModel
+    from transformers import LlamaForCausalLM
+
+    base, tok = tiny
+    data = tmp_path / "data"
+    data.mkdir()
+    row = {**ROW, "input": "", "framework": "goc", "level": "task"}
+    (data / "train.jsonl").write_text((json.dumps(row) + "\n") * 4)
+    (data / "val.jsonl").write_text(json.dumps(row) + "\n")
+    fresh = LlamaForCausalLM(base.config)
+    fresh.load_state_dict(base.state_dict())
+    config = TrainConfig(steps=4, batch_size=2, lora_rank=4, checkpoint_every=2, learning_rate=1e-2)
+    summary = train(data, tmp_path / "run", config, device="cpu", model=fresh, tokenizer=tok)
+    assert summary["steps"] == 4 and (tmp_path / "run" / "loss.csv").exists()
+    again = LlamaForCausalLM(base.config)
+    again.load_state_dict(base.state_dict())
+    resumed = train(data, tmp_path / "run", config, device="cpu", model=again, tokenizer=tok)
+    assert resumed["steps"] == 4  # resumed at the checkpoint: nothing left to do
+    plain = LlamaForCausalLM(base.config)
+    plain.load_state_dict(base.state_dict())
+    loaded = PeftModel.from_pretrained(plain, str(tmp_path / "run" / "adapter"))
+    ids = torch.tensor([encode_example(tok, ROW, 256)[0]])
+    with torch.no_grad():
+        assert not torch.allclose(loaded(ids).logits, base(ids).logits)  # the adapter acts
+
+
+def test_constrained_decoding_gives_schema_valid_json(tiny):
+    from gocfdr_des.slm.decoding import SchemaConstraint
+    from gocfdr_des.slm.student import generate
+
+    model, tok = tiny
+    constraint = SchemaConstraint(tok, vocab_size=model.config.vocab_size)
+    out = generate(
+        model,
+        tok,
+        ROW["instruction"],
+        max_new_tokens=80,
+        logits_processor=constraint.processor(SCHEMA),
+    )
+    free = generate(model, tok, ROW["instruction"], max_new_tokens=20)
+    jsonschema.validate(json.loads(out.text), SCHEMA)  # a random model, constrained
+    with pytest.raises(ValueError):
+        jsonschema.validate(json.loads(free.text), SCHEMA)  # the same model, free: noise
