@@ -9,6 +9,15 @@ from pathlib import Path
 __all__ = ["add_slm_parser"]
 
 
+def _threads(args: argparse.Namespace) -> None:
+    """Torch's intra-op threads: on a CPU shared with other jobs, one thread avoids the
+    spinning of oversubscribed OpenMP workers (ten times faster here on a loaded 2-core box)."""
+    if getattr(args, "threads", None):
+        import torch
+
+        torch.set_num_threads(args.threads)
+
+
 def _dataset(args: argparse.Namespace) -> int:
     from gocfdr_des.slm.dataset import DatasetConfig, build_dataset
 
@@ -25,6 +34,7 @@ def _dataset(args: argparse.Namespace) -> int:
 def _train(args: argparse.Namespace) -> int:
     from gocfdr_des.slm.train import TrainConfig, train
 
+    _threads(args)
     config = TrainConfig(
         steps=args.steps,
         batch_size=args.batch_size,
@@ -33,6 +43,7 @@ def _train(args: argparse.Namespace) -> int:
         seed=args.seed,
         max_minutes=args.max_minutes,
         checkpoint_every=args.checkpoint_every,
+        top_layers=args.top_layers or None,
     )
     summary = train(Path(args.data), Path(args.out), config, device=args.device)
     print(json.dumps(summary, indent=1))
@@ -42,6 +53,7 @@ def _train(args: argparse.Namespace) -> int:
 def _eval(args: argparse.Namespace) -> int:
     from gocfdr_des.slm.evaluate import EvalConfig, evaluate
 
+    _threads(args)
     config = EvalConfig(prompts=args.prompts, seed=args.seed, max_new_tokens=args.max_new_tokens)
     adapter = None if args.adapter == "none" else Path(args.adapter)
     report = evaluate(Path(args.data), adapter, Path(args.out), config)
@@ -65,13 +77,15 @@ def add_slm_parser(sub) -> None:
     t.add_argument("--data", required=True, help="a `gocfdr slm dataset` folder")
     t.add_argument("--out", required=True, help="run folder (checkpoints; resumes from them)")
     t.add_argument("--steps", type=int, default=300)
-    t.add_argument("--batch-size", type=int, default=2)
+    t.add_argument("--batch-size", type=int, default=1)
     t.add_argument("--lr", type=float, default=1e-3)
     t.add_argument("--rank", type=int, default=8)
     t.add_argument("--seed", type=int, default=0)
     t.add_argument("--max-minutes", type=float, default=None, help="stop early, checkpointed")
-    t.add_argument("--checkpoint-every", type=int, default=25)
+    t.add_argument("--checkpoint-every", type=int, default=10)
+    t.add_argument("--top-layers", type=int, default=12, help="LoRA on the top N layers (0: all)")
     t.add_argument("--device", default=None, help="cpu or cuda (default: cuda when present)")
+    t.add_argument("--threads", type=int, default=None, help="torch CPU threads")
     t.set_defaults(func=_train)
 
     e = slm.add_parser("eval", help="validity, agreement and co-simulated success on test")
@@ -81,4 +95,5 @@ def add_slm_parser(sub) -> None:
     e.add_argument("--prompts", type=int, default=16, help="held-out prompts evaluated")
     e.add_argument("--max-new-tokens", type=int, default=120)
     e.add_argument("--seed", type=int, default=0)
+    e.add_argument("--threads", type=int, default=None, help="torch CPU threads")
     e.set_defaults(func=_eval)

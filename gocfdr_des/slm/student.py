@@ -118,15 +118,55 @@ class Generation:
     wall_s: float
 
 
+def json_closed(text: str) -> bool:
+    """Whether ``text`` holds a complete top-level JSON object (braces balanced outside
+    strings after the first ``{``)."""
+    depth, in_string, escaped, opened = 0, False, False, False
+    for ch in text:
+        if in_string:
+            if escaped:
+                escaped = False
+            elif ch == "\\":
+                escaped = True
+            elif ch == '"':
+                in_string = False
+        elif ch == '"':
+            in_string = True
+        elif ch == "{":
+            depth, opened = depth + 1, True
+        elif ch == "}" and opened:
+            depth -= 1
+            if depth == 0:
+                return True
+    return False
+
+
+def _json_stop(tokenizer, prompt_len: int):
+    """A stopping criterion: the answer's first JSON object is complete."""
+    import torch
+    from transformers import StoppingCriteria
+
+    class JsonClosed(StoppingCriteria):
+        def __call__(self, input_ids, scores, **kwargs):
+            done = [json_closed(tokenizer.decode(row[prompt_len:])) for row in input_ids]
+            return torch.tensor(done, dtype=torch.bool, device=input_ids.device)
+
+    return JsonClosed()
+
+
 def generate(
     model, tokenizer, prompt: str, *, max_new_tokens: int = 160, logits_processor: Any = None
 ) -> Generation:
     """Greedy answer to ``prompt`` (``logits_processor``: constrained decoding, see
-    :mod:`.decoding`)."""
+    :mod:`.decoding`); generation stops at EOS, at ``max_new_tokens`` or once the first JSON
+    object of the answer is complete (nothing after it is parsed)."""
     import torch
 
     text = chat_prompt(tokenizer, prompt)
     enc = tokenizer(text, return_tensors="pt", add_special_tokens=False).to(model.device)
+    from transformers import StoppingCriteriaList
+
+    stop = StoppingCriteriaList([_json_stop(tokenizer, enc["input_ids"].shape[1])])
     start = time.perf_counter()
     with torch.no_grad():
         out = model.generate(
@@ -134,6 +174,7 @@ def generate(
             max_new_tokens=max_new_tokens,
             do_sample=False,
             logits_processor=[logits_processor] if logits_processor is not None else None,
+            stopping_criteria=stop,
             pad_token_id=tokenizer.pad_token_id,
             eos_token_id=tokenizer.eos_token_id,
         )
