@@ -111,21 +111,27 @@ def run_with_command(row: dict[str, Any], text: str | None) -> dict[str, Any]:
     }
 
 
-def _generate_all(model, tokenizer, rows, constraint, config: EvalConfig, desc: str):
+def _generate_all(model, tokenizer, rows, constraint, config: EvalConfig, path: Path):
+    """Answers to ``rows``, one JSON line each in ``path`` (kept: a rerun resumes)."""
     from gocfdr_des.slm.student import generate
 
-    out = []
-    for row in tqdm(rows, desc=desc, unit="prompt"):
-        proc = constraint.processor(command_schema(_scene(row["task"]))) if constraint else None
-        gen = generate(
-            model,
-            tokenizer,
-            row["instruction"],
-            max_new_tokens=config.max_new_tokens,
-            logits_processor=proc,
-        )
-        out.append({"text": gen.text, "tokens": gen.tokens, "wall_s": gen.wall_s})
-    return out
+    done = [json.loads(x) for x in path.read_text().splitlines()] if path.exists() else []
+    with path.open("a") as fh:
+        for row in tqdm(rows[len(done) :], desc=path.stem, unit="prompt"):
+            schema = command_schema(_scene(row["task"]))
+            proc = constraint.processor(schema) if constraint else None
+            gen = generate(
+                model,
+                tokenizer,
+                row["instruction"],
+                max_new_tokens=config.max_new_tokens,
+                logits_processor=proc,
+            )
+            item = {"text": gen.text, "tokens": gen.tokens, "wall_s": gen.wall_s}
+            fh.write(json.dumps(item) + "\n")
+            fh.flush()
+            done.append(item)
+    return done[: len(rows)]
 
 
 def _context_at_stop(row: dict[str, Any]):
@@ -163,19 +169,16 @@ def evaluate(data: Path, adapter: Path | None, out: Path, config: EvalConfig = E
     constraint = SchemaConstraint(tok, vocab_size=model.config.vocab_size)
     answers: dict[str, list[dict[str, Any]]] = {}
     t0 = time.perf_counter()
-    for cons in (False, True):
-        answers[f"base{'+constrained' if cons else ''}"] = _generate_all(
-            model, tok, rows, constraint if cons else None, config, f"base cons={cons}"
-        )
+    variants = [("base", model, None), ("base+constrained", model, constraint)]
+    for name, m, cons in variants:
+        answers[name] = _generate_all(m, tok, rows, cons, config, out / f"gen_{name}.jsonl")
     if adapter is not None:
         from peft import PeftModel
 
         lora = PeftModel.from_pretrained(model, str(adapter))
         lora.eval()
-        for cons in (False, True):
-            answers[f"lora{'+constrained' if cons else ''}"] = _generate_all(
-                lora, tok, rows, constraint if cons else None, config, f"lora cons={cons}"
-            )
+        for name, cons in (("lora", None), ("lora+constrained", constraint)):
+            answers[name] = _generate_all(lora, tok, rows, cons, config, out / f"gen_{name}.jsonl")
     generation_s = time.perf_counter() - t0
     answers["teacher"] = [{"text": r["output"], "tokens": 0, "wall_s": 0.0} for r in rows]
     contexts = [_context_at_stop(r) for r in tqdm(rows, desc="contexts at stop", unit="ep")]

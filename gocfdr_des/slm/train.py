@@ -25,7 +25,7 @@ from tqdm import tqdm
 from gocfdr_des.rng import stream
 from gocfdr_des.slm.student import chat_prompt
 
-__all__ = ["TrainConfig", "encode_example", "load_rows", "train", "train_step"]
+__all__ = ["TrainConfig", "encode_example", "load_rows", "plot_loss", "train", "train_step"]
 
 
 @dataclass(frozen=True)
@@ -39,6 +39,7 @@ class TrainConfig:
     lora_alpha: int = 16
     lora_dropout: float = 0.0
     target_modules: tuple[str, ...] = ("q_proj", "k_proj", "v_proj", "o_proj")
+    top_layers: int | None = 12  # adapt only the top layers: the backward pass stops there
     max_tokens: int = 512
     seed: int = 0
     checkpoint_every: int = 25
@@ -90,6 +91,13 @@ def train_step(model, optimizer, examples, pad_id: int, device: str) -> float:
     return float(loss.detach())
 
 
+def _top_layers(model, top: int | None) -> list[int] | None:
+    if top is None:
+        return None
+    layers = int(model.config.num_hidden_layers)
+    return list(range(max(0, layers - top), layers))
+
+
 def lora_model(model, config: TrainConfig):
     """``model`` wrapped with a fresh LoRA adapter."""
     from peft import LoraConfig, get_peft_model
@@ -100,6 +108,7 @@ def lora_model(model, config: TrainConfig):
         lora_dropout=config.lora_dropout,
         target_modules=list(config.target_modules),
         task_type="CAUSAL_LM",
+        layers_to_transform=_top_layers(model, config.top_layers),
     )
     return get_peft_model(model, lora)
 
@@ -213,6 +222,7 @@ def train(
         writer = csv.DictWriter(fh, fieldnames=["step", "loss", "elapsed_s"])
         writer.writeheader()
         writer.writerows(log)
+    plot_loss(out / "loss.csv", out / "loss.png")
     summary = {
         "config": asdict(config),
         "device": device,
@@ -228,3 +238,28 @@ def train(
     }
     (out / "summary.json").write_text(json.dumps(summary, indent=1))
     return summary
+
+
+def plot_loss(csv_path: Path, png_path: Path) -> None:
+    """The loss curve of ``loss.csv`` (per step and a 10-step running mean) as a PNG."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    with csv_path.open() as fh:
+        rows = list(csv.DictReader(fh))
+    steps = np.array([int(r["step"]) for r in rows])
+    loss = np.array([float(r["loss"]) for r in rows])
+    window = min(10, len(loss))
+    mean = np.convolve(loss, np.ones(window) / window, mode="valid")
+    fig, ax = plt.subplots(figsize=(5, 3), dpi=100)
+    ax.plot(steps, loss, lw=0.8, alpha=0.5, label="per step")
+    ax.plot(steps[window - 1 :], mean, lw=1.5, label=f"{window}-step mean")
+    ax.set_yscale("log")
+    ax.set_xlabel("step")
+    ax.set_ylabel("cross-entropy on the answer (nats/token)")
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(png_path)
+    plt.close(fig)
