@@ -31,7 +31,7 @@ simulation time. A robot-human contact is recorded as a collision.
 
 from __future__ import annotations
 
-from collections.abc import Generator
+from collections.abc import Callable, Generator
 from dataclasses import dataclass
 from typing import Any
 
@@ -151,7 +151,12 @@ class EpisodeStreams:
 
 
 class CosimEpisode:
-    """One replication of a task with one physical fault under one framework."""
+    """One replication of a task with one physical fault under one framework.
+
+    ``strategy`` makes the episode's recovery strategy (default: the
+    :class:`~gocfdr_des.cosim.physics_recovery.PhysicsRecovery` of the planners; the recovery
+    SLM's :class:`~gocfdr_des.slm.recovery.ModelRecovery` puts a language model in the loop).
+    """
 
     def __init__(
         self,
@@ -160,8 +165,10 @@ class CosimEpisode:
         draws: EpisodeDraws,
         *,
         record_media: bool = False,
+        strategy: Callable[[CosimEpisode], PhysicsRecovery] | None = None,
     ):
         self.config = config
+        self._strategy = strategy
         self.plan = plan
         self.task = config.task
         self.streams = draws.streams
@@ -228,7 +235,11 @@ class CosimEpisode:
         assert net.downlink is not None
         self.uplink, self.downlink, self.gpus = net.uplink, net.downlink, net.gpus
         streams = self.streams
-        self.recovery = PhysicsRecovery(self, streams.planner, streams.attempt)
+        self.recovery = (
+            self._strategy(self)
+            if self._strategy is not None
+            else PhysicsRecovery(self, streams.planner, streams.attempt)
+        )
         self.protocol = RecoveryProtocol(
             env,
             plan.recovery,

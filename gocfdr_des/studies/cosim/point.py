@@ -88,8 +88,11 @@ def run_episode_row(
     seed, kind, fault_s = draws.seed, draws.fault_kind, draws.fault_time_s
     assert kind is not None
     plan = plans[kind] if plans is not None else framework_plan_for(spec, kind)
+    from gocfdr_des.slm.registry import model_strategy
+
+    strategy = model_strategy(spec, kind)
     wall0 = time.perf_counter()
-    episode = CosimEpisode(config, plan, draws, record_media=bool(media_dir))
+    episode = CosimEpisode(config, plan, draws, record_media=bool(media_dir), strategy=strategy)
     built_s = time.perf_counter() - wall0
     result = episode.run()
     wall_s = time.perf_counter() - wall0
@@ -130,6 +133,15 @@ def run_episode_row(
         "proposal": t.proposals[-1] if t.proposals else "",
         "rendered": media_dir is not None,
     }
+    log = getattr(episode.recovery, "log", None)
+    if log is not None:  # a language model in the loop (gocfdr_des.slm.recovery)
+        row.update(
+            model_calls=len(log.calls),
+            model_invalid=log.invalid,
+            model_teacher_fallbacks=log.fallbacks,
+        )
+        if timing is not None:  # measured on this machine, beside the modelled edge time
+            timing["model_generation_s"] = log.generation_s
     stages = [
         {
             **base,
