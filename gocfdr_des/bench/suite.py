@@ -12,7 +12,9 @@ SWEEP_OVERRIDES = [
 ]
 
 
-def run_all_benchmarks(simulated_s: float, repeats: int, large: bool) -> str:
+def run_all_benchmarks(
+    simulated_s: float, repeats: int, large: bool, slm_model: bool = False
+) -> str:
     """Every benchmark of BENCHMARKS.md, each ratio measured side by side."""
     parts = [
         pipeline.run_benchmark(simulated_s=simulated_s, repeats=repeats),
@@ -25,4 +27,8 @@ def run_all_benchmarks(simulated_s: float, repeats: int, large: bool) -> str:
     parts.append(cosim.twin_benchmark())
     if large:
         parts.append(cell.large_sweep_benchmark(shipped_scenario("bench/fading_100x1000.yaml")))
+    if slm_model:
+        from gocfdr_des.bench.slm import slm_benchmark
+
+        parts.append(slm_benchmark())
     return "\n\n".join(parts)
