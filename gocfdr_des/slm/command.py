@@ -69,7 +69,11 @@ def command_schema(world: World) -> dict[str, Any]:
     }
     return {
         "type": "object",
-        "properties": {"plan": {"type": "array", "items": action, "maxItems": 16}},
+        "properties": {
+            "plan": {"type": "array", "items": action, "maxItems": 16},
+            # the teacher's reason when no recovery exists (the plan is then empty)
+            "infeasible": {"type": "string", "maxLength": 200},
+        },
         "required": ["plan"],
         "additionalProperties": False,
     }
@@ -174,7 +178,7 @@ def resume_index(context: RecoveryContext) -> int:
 def parse_command(world: World, context: RecoveryContext, text: str) -> Proposal:
     """The executable proposal of a model's command (infeasible when the check fails)."""
     check = check_command(world, context, text)
-    if not check.valid:
+    if not check.valid or not check.actions:  # an empty plan: the model found no recovery
         return Proposal((), text, context.interrupted_step, (), feasible=False)
     grasps = task_spec(context.task).grasps
     jobs = {j.obj: j for j in task_jobs(world, context.task, context.plan)}
