@@ -7,7 +7,8 @@ lm-format-enforcer's transformers integration does not import with transformers 
 imports the removed ``transformers.tokenization_utils``); outlines and llguidance would also
 do, but outlines pulls a larger stack and llguidance has no maintained transformers
 processor of its own. The grammar is compact JSON (``","`` and ``":"``, no free
-whitespace), the format of the dataset's answers.
+whitespace) with the properties in the schema's order (``robot``, ``action``, ``object``, ...),
+the format of the dataset's answers.
 """
 
 from __future__ import annotations
@@ -40,4 +41,4 @@ class SchemaConstraint:
         """A transformers logits processor that admits only JSON valid under ``schema``."""
         from xgrammar.contrib.hf import LogitsProcessor
 
-        return LogitsProcessor(self._compile(json.dumps(schema, sort_keys=True)))
+        return LogitsProcessor(self._compile(json.dumps(schema)))  # keys in schema order
