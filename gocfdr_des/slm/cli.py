@@ -54,7 +54,12 @@ def _eval(args: argparse.Namespace) -> int:
     from gocfdr_des.slm.evaluate import EvalConfig, evaluate
 
     _threads(args)
-    config = EvalConfig(prompts=args.prompts, seed=args.seed, max_new_tokens=args.max_new_tokens)
+    config = EvalConfig(
+        prompts=args.prompts,
+        seed=args.seed,
+        max_new_tokens=args.max_new_tokens,
+        variants=tuple(args.variants.split(",")),
+    )
     adapter = None if args.adapter == "none" else Path(args.adapter)
     report = evaluate(Path(args.data), adapter, Path(args.out), config)
     print(report)
@@ -95,5 +100,10 @@ def add_slm_parser(sub) -> None:
     e.add_argument("--prompts", type=int, default=16, help="held-out prompts evaluated")
     e.add_argument("--max-new-tokens", type=int, default=120)
     e.add_argument("--seed", type=int, default=0)
+    e.add_argument(
+        "--variants",
+        default="base,base+constrained,lora,lora+constrained",
+        help="the generated variants, comma-separated (the teacher is always scored)",
+    )
     e.add_argument("--threads", type=int, default=None, help="torch CPU threads")
     e.set_defaults(func=_eval)

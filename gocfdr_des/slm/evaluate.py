@@ -47,6 +47,7 @@ class EvalConfig:
     prompts: int = 16
     max_new_tokens: int = 120
     seed: int = 0
+    variants: tuple[str, ...] = ("base", "base+constrained", "lora", "lora+constrained")
 
 
 def test_prompts(data: Path, count: int) -> list[dict[str, Any]]:
@@ -171,14 +172,18 @@ def evaluate(data: Path, adapter: Path | None, out: Path, config: EvalConfig = E
     t0 = time.perf_counter()
     variants = [("base", model, None), ("base+constrained", model, constraint)]
     for name, m, cons in variants:
-        answers[name] = _generate_all(m, tok, rows, cons, config, out / f"gen_{name}.jsonl")
+        if name in config.variants:
+            answers[name] = _generate_all(m, tok, rows, cons, config, out / f"gen_{name}.jsonl")
     if adapter is not None:
         from peft import PeftModel
 
         lora = PeftModel.from_pretrained(model, str(adapter))
         lora.eval()
         for name, cons in (("lora", None), ("lora+constrained", constraint)):
-            answers[name] = _generate_all(lora, tok, rows, cons, config, out / f"gen_{name}.jsonl")
+            if name in config.variants:
+                answers[name] = _generate_all(
+                    lora, tok, rows, cons, config, out / f"gen_{name}.jsonl"
+                )
     generation_s = time.perf_counter() - t0
     answers["teacher"] = [{"text": r["output"], "tokens": 0, "wall_s": 0.0} for r in rows]
     contexts = [_context_at_stop(r) for r in tqdm(rows, desc="contexts at stop", unit="ep")]
