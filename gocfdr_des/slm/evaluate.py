@@ -51,20 +51,24 @@ class EvalConfig:
 
 
 def test_prompts(data: Path, count: int) -> list[dict[str, Any]]:
-    """The first-round GoC task-level rows of the test split, one per episode."""
+    """The first-round GoC task-level rows of the test split, one per episode, taken from
+    the tasks in turn (so a small ``count`` still covers every task)."""
     rows = [json.loads(x) for x in (data / "test.jsonl").read_text().splitlines() if x.strip()]
-    seen, out = set(), []
+    seen: set[tuple[str, int]] = set()
+    per_task: dict[str, list[dict[str, Any]]] = {}
     for r in rows:
         key = (r["task"], r["replication"])
-        if (
-            r["framework"] == "goc"
-            and r["level"] == "task"
-            and r["attempt"] == 1
-            and key not in seen
-        ):
+        first = r["framework"] == "goc" and r["level"] == "task" and r["attempt"] == 1
+        if first and key not in seen:
             seen.add(key)
-            out.append(r)
-    return out[:count]
+            per_task.setdefault(r["task"], []).append(r)
+    out: list[dict[str, Any]] = []
+    queues = [list(q) for q in per_task.values()]
+    while len(out) < count and any(queues):
+        for q in queues:
+            if q and len(out) < count:
+                out.append(q.pop(0))
+    return out
 
 
 def _scene(task: str):
@@ -113,12 +117,18 @@ def run_with_command(row: dict[str, Any], text: str | None) -> dict[str, Any]:
 
 
 def _generate_all(model, tokenizer, rows, constraint, config: EvalConfig, path: Path):
-    """Answers to ``rows``, one JSON line each in ``path`` (kept: a rerun resumes)."""
+    """Answers to ``rows``, one JSON line each in ``path``, keyed by (task, replication):
+    answers already there are kept (a rerun resumes, another selection reuses them)."""
     from gocfdr_des.slm.student import generate
 
-    done = [json.loads(x) for x in path.read_text().splitlines()] if path.exists() else []
+    done: dict[tuple[str, int], dict[str, Any]] = {}
+    if path.exists():
+        for line in path.read_text().splitlines():
+            item = json.loads(line)
+            done[(item["task"], item["replication"])] = item
+    todo = [r for r in rows if (r["task"], r["replication"]) not in done]
     with path.open("a") as fh:
-        for row in tqdm(rows[len(done) :], desc=path.stem, unit="prompt"):
+        for row in tqdm(todo, desc=path.stem, unit="prompt"):
             schema = command_schema(_scene(row["task"]))
             proc = constraint.processor(schema) if constraint else None
             gen = generate(
@@ -128,11 +138,17 @@ def _generate_all(model, tokenizer, rows, constraint, config: EvalConfig, path: 
                 max_new_tokens=config.max_new_tokens,
                 logits_processor=proc,
             )
-            item = {"text": gen.text, "tokens": gen.tokens, "wall_s": gen.wall_s}
+            item = {
+                "task": row["task"],
+                "replication": row["replication"],
+                "text": gen.text,
+                "tokens": gen.tokens,
+                "wall_s": gen.wall_s,
+            }
             fh.write(json.dumps(item) + "\n")
             fh.flush()
-            done.append(item)
-    return done[: len(rows)]
+            done[(row["task"], row["replication"])] = item
+    return [done[(r["task"], r["replication"])] for r in rows]
 
 
 def _context_at_stop(row: dict[str, Any]):
@@ -218,9 +234,9 @@ def evaluate(data: Path, adapter: Path | None, out: Path, config: EvalConfig = E
                     json.dumps(
                         {
                             "variant": variant,
+                            **gen,
                             "task": row["task"],
                             "replication": row["replication"],
-                            **gen,
                             "check": check.reason,
                             "agree": agree,
                             "success": success,
@@ -261,9 +277,14 @@ def _fmt(entry: dict[str, Any], n: int) -> str:
 
 
 def ordering_appears(base: float, lora: float, teacher: float) -> bool:
-    """The paper's ordering: the base SLM below the distilled one, which reaches the
-    teacher's rate within the resolution of one prompt in ten (Sec. V-D: 72 % < 92 % ~ 92 %)."""
-    return base < lora and lora >= teacher - 0.1
+    """The paper's ordering of task-level success (Sec. V-D: 72 % < 92 % <= 92 %): the base
+    SLM below the distilled one, which is not above the teacher."""
+    return base < lora <= teacher
+
+
+def intervals_overlap(a: dict[str, Any], b: dict[str, Any]) -> bool:
+    """Whether two counts' 95 % Wilson intervals overlap (no evidence of a difference)."""
+    return a["wilson95"][0] <= b["wilson95"][1] and b["wilson95"][0] <= a["wilson95"][1]
 
 
 def _report(summary: dict[str, Any]) -> str:
@@ -292,8 +313,11 @@ def _report(summary: dict[str, Any]) -> str:
         if b is None or lr is None:
             continue
         verdict = "appears" if ordering_appears(b, lr, t) else "does not appear"
+        close = intervals_overlap(res["lora" + cons]["success"], res["teacher"]["success"])
         lines.append(
             f"- decoding {'constrained' if cons else 'free'}: base {100 * b:.0f} %, LoRA "
-            f"{100 * lr:.0f} %, teacher {100 * t:.0f} %: the paper's ordering {verdict}"
+            f"{100 * lr:.0f} %, teacher {100 * t:.0f} %: the paper's ordering (base < LoRA <= "
+            f"teacher) {verdict}; the LoRA's and the teacher's Wilson intervals "
+            f"{'overlap' if close else 'do not overlap'}"
         )
     return "\n".join(lines) + "\n"

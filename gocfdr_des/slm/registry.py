@@ -10,6 +10,7 @@ loaded once per process.
 
 from __future__ import annotations
 
+import os
 from functools import cache
 from pathlib import Path
 
@@ -27,10 +28,19 @@ def adapter_dir(name: str) -> Path | None:
     return FINE_TUNED.get(name)
 
 
+THREADS_ENV = "GOCFDR_SLM_THREADS"
+"""Torch CPU threads of the model in the loop (unset: torch's default; 1 on a loaded CPU)."""
+
+
 @cache
 def _loaded(adapter: str, constrained: bool):
     from gocfdr_des.slm.decoding import SchemaConstraint
     from gocfdr_des.slm.student import load_student
+
+    if os.environ.get(THREADS_ENV):
+        import torch
+
+        torch.set_num_threads(int(os.environ[THREADS_ENV]))
 
     model, tok = load_student(Path(adapter))
     constraint = SchemaConstraint(tok, vocab_size=model.config.vocab_size) if constrained else None

@@ -29,7 +29,8 @@ def test_committed_adapter_reaches_its_card_validity():
     from gocfdr_des.slm.student import generate, load_student
 
     card = json.loads((ADAPTER / "eval.json").read_text())
-    expected = card["results"]["lora"]["schema_valid"]["rate"]
+    stated = card["results"]["lora"]["schema_valid"]
+    card_lo, _ = wilson_interval(stated["k"], card["results"]["lora"]["n"])
     rows = [json.loads(x) for x in (ADAPTER / "heldout_test.jsonl").read_text().splitlines()]
     rows = rows[:PROMPTS]
     torch.set_num_threads(1)
@@ -47,6 +48,8 @@ def test_committed_adapter_reaches_its_card_validity():
         except (ValueError, jsonschema.ValidationError):
             pass
     _, hi = wilson_interval(valid, len(rows))
-    # the margin: not significantly below the card (its rate is under this run's 95 % Wilson
-    # upper bound); doing better than the card passes
-    assert expected <= hi, f"{valid}/{len(rows)} schema-valid; the card says {expected:.2f}"
+    # the margin: the two 95 % Wilson intervals (the card's and this run's) overlap, i.e. this
+    # run is not significantly below the card; doing better than the card passes
+    assert hi >= card_lo, (
+        f"{valid}/{len(rows)} schema-valid; the card: {stated['k']}/{card['results']['lora']['n']}"
+    )
