@@ -138,6 +138,9 @@ def train(
 ) -> dict[str, Any]:
     """Train (or resume) the adapter under ``out``; ``model``/``tokenizer`` default to
     SmolLM2-135M-Instruct (tests pass a tiny random Llama). Returns the run summary."""
+    from gocfdr_des.slm.student import offline
+
+    offline()  # nothing below may reach a hub
     import torch
     from peft import set_peft_model_state_dict
     from peft.utils import get_peft_model_state_dict
@@ -221,7 +224,7 @@ def train(
     elapsed_s = elapsed_prev + time.perf_counter() - start
     for cfg in model.peft_config.values():  # not this machine's path to the wheel
         cfg.base_model_name_or_path = BASE_MODEL
-    model.save_pretrained(str(out / "adapter"))
+    model.save_pretrained(str(out / "adapter"), save_embedding_layers=False)
     with (out / "loss.csv").open("w", newline="") as fh:
         writer = csv.DictWriter(fh, fieldnames=["step", "loss", "elapsed_s"])
         writer.writeheader()
