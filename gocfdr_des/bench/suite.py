@@ -24,11 +24,19 @@ def _benchmarks(simulated_s: float, repeats: int, sweep_runs: int) -> dict[str, 
         "cosim": lambda: cosim.cosim_benchmark(shipped_scenario("paper/cosim_task_level.yaml")),
         "twin": cosim.twin_benchmark,
         "large": lambda: cell.large_sweep_benchmark(shipped_scenario("bench/fading_100x1000.yaml")),
+        "slm": _slm_benchmark,
     }
 
 
-BENCHMARK_NAMES = ("pipeline", "cell", "sweep", "cosim", "twin", "large")
-"""What ``--only`` accepts; ``large`` (minutes) runs only with ``--large`` or ``--only``."""
+def _slm_benchmark() -> str:
+    from gocfdr_des.bench.slm import slm_benchmark  # torch and transformers: only when asked
+
+    return slm_benchmark()
+
+
+BENCHMARK_NAMES = ("pipeline", "cell", "sweep", "cosim", "twin", "large", "slm")
+"""What ``--only`` accepts; ``large`` (minutes) runs only with ``--large`` or ``--only``,
+``slm`` (the recovery SLM's LoRA steps/s and tokens/s) only with ``--slm`` or ``--only``."""
 
 
 def iter_benchmarks(
@@ -37,6 +45,7 @@ def iter_benchmarks(
     large: bool,
     only: Sequence[str] = (),
     sweep_runs: int = sweep.SWEEP_RUNS,
+    slm: bool = False,
 ) -> Iterator[str]:
     """The report of every benchmark of BENCHMARKS.md (or of those named in ``only``), one
     at a time as each finishes, each ratio measured side by side."""
@@ -50,7 +59,8 @@ def iter_benchmarks(
     if only:
         names = [name for name in BENCHMARK_NAMES if name in only]
     else:
-        names = [name for name in BENCHMARK_NAMES if name != "large" or large]
+        optional = {"large": large, "slm": slm}
+        names = [name for name in BENCHMARK_NAMES if optional.get(name, True)]
     for name in names:
         yield benchmarks[name]()
 
@@ -61,6 +71,7 @@ def run_all_benchmarks(
     large: bool,
     only: Sequence[str] = (),
     sweep_runs: int = sweep.SWEEP_RUNS,
+    slm: bool = False,
 ) -> str:
     """:func:`iter_benchmarks` joined into one text."""
-    return "\n\n".join(iter_benchmarks(simulated_s, repeats, large, only, sweep_runs))
+    return "\n\n".join(iter_benchmarks(simulated_s, repeats, large, only, sweep_runs, slm))
