@@ -415,7 +415,7 @@ def build_parser() -> argparse.ArgumentParser:
         "--only",
         nargs="+",
         metavar="NAME",
-        help="run only these benchmarks: pipeline, cell, sweep, cosim, twin, large",
+        help="run only these benchmarks: pipeline, cell, sweep, cosim, twin, large, slm",
     )
     p.add_argument(
         "--sweep-runs",

@@ -43,7 +43,7 @@ sensitivity:
     fdr.serving.efficiency_scale.text.compute:
       {low: 0.5, high: 1.5, distribution: log_uniform, note: "text MFU 0.55 x factor (clipped at 1)"}
     fdr.serving.efficiency_scale.text.bandwidth:
-      {low: 0.5, high: 1.5, distribution: log_uniform, note: "text MBU 0.60 x; 0.5 = vLLM-like 1B (0.31)"}
+      {low: 0.5, high: 2.0, distribution: log_uniform, note: "1B on vLLM: MBU 0.31 x; 2 = TensorRT-LLM-like 0.60"}
     fdr.serving.efficiency_scale.vision.compute:
       {low: 0.5, high: 2.0, distribution: log_uniform, note: "vision MFU 0.11 x; H100 fit applied to A100"}
     fdr.serving.efficiency_scale.vision.bandwidth:
