@@ -114,12 +114,11 @@ def _card(entry: dict[str, Any]) -> ModelCard:
 
 def family_of(entry: dict[str, Any]) -> str:
     """``text`` or ``vision``: the entry's ``family``, else whether its model sees images."""
-    if entry.get("family"):
-        return str(entry["family"])
-    return "vision" if _card(entry).vision is not None else "text"
+    return str(entry["family"]) if entry.get("family") else card_family(_card(entry))
 
 
 def card_family(card: ModelCard) -> str:
+    """``vision`` when the model card has an image encoder, else ``text``."""
     return "vision" if card.vision is not None else "text"
 
 
@@ -284,7 +283,7 @@ def calibrate_group(name: str) -> GroupCalibration:
     if len(mbu) >= group.min_samples:
         bandwidth, bandwidth_from = statistics.median(mbu), name
     else:
-        bandwidth_from = short("decode", len(mbu))
+        short("decode", len(mbu))
         assert parent is not None
         bandwidth, bandwidth_from = parent.efficiency.bandwidth, parent.bandwidth_from
     if len(prefill) >= group.min_samples:
