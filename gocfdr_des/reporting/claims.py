@@ -102,8 +102,15 @@ def _sensitivity(folders: list[Path]) -> dict[str, dict[str, Any]]:
 # -- the simulator's values -------------------------------------------------------------
 
 
+def _read_all(runs: list[Path], name: str, read: Any = RunStore.table) -> list[tuple[Path, Any]]:
+    """The file ``name`` of every run folder that has it, each read once (not once per
+    claim), with its folder, in ``runs`` order."""
+    return [(f, read(RunStore(f), name)) for f in runs if RunStore(f).exists(name)]
+
+
 def _cell_claims(reference: Reference, stem: str, runs: list[Path]) -> list[Claim]:
     claims = []
+    summaries = _read_all(runs, files.SUMMARY_CSV)
     for cell in reference.cells:
         paper = (
             f"< {cell.below_ms:g} ms" if cell.below_ms is not None else f"{cell.latency_ms:g} ms"
@@ -116,11 +123,7 @@ def _cell_claims(reference: Reference, stem: str, runs: list[Path]) -> list[Clai
             bound="below" if cell.below_ms is not None else "",
             unit="ms",
         )
-        for folder in runs:
-            runs_ = RunStore(folder)
-            if not runs_.exists(files.SUMMARY_CSV):
-                continue
-            summary = runs_.table(files.SUMMARY_CSV)
+        for folder, summary in summaries:
             hit = summary[
                 (summary["bandwidth_hz"].astype(float) == cell.bandwidth_hz)
                 & (summary["scheme"] == cell.scheme)
@@ -139,6 +142,7 @@ def _cell_claims(reference: Reference, stem: str, runs: list[Path]) -> list[Clai
 
 def _threshold_claims(reference: Reference, stem: str, runs: list[Path]) -> list[Claim]:
     claims = []
+    thresholds = _read_all(runs, files.THRESHOLDS_JSON, RunStore.json)
     for which, paper_hz in (("B1", reference.thresholds.B1_hz), ("B2", reference.thresholds.B2_hz)):
         if paper_hz is None:
             continue
@@ -149,24 +153,22 @@ def _threshold_claims(reference: Reference, stem: str, runs: list[Path]) -> list
             paper_value=paper_hz / 1e6,
             unit="MHz",
         )
-        for folder in runs:
-            runs_ = RunStore(folder)
-            if runs_.exists(files.THRESHOLDS_JSON):
-                data = runs_.json(files.THRESHOLDS_JSON)
-                if data.get(f"{which}_hz") is None:
-                    continue
-                claim.value = float(data[f"{which}_hz"]) / 1e6
-                des = ((data.get("des") or {}).get("mean") or {}).get(f"{which}_ci_hz")
-                claim.ci = (des[0] / 1e6, des[1] / 1e6) if des else None
-                claim.run = folder.name
-                claim.note = "closed form (Sec. IV-C)"
-                break
+        for folder, data in thresholds:
+            if data.get(f"{which}_hz") is None:
+                continue
+            claim.value = float(data[f"{which}_hz"]) / 1e6
+            des = ((data.get("des") or {}).get("mean") or {}).get(f"{which}_ci_hz")
+            claim.ci = (des[0] / 1e6, des[1] / 1e6) if des else None
+            claim.run = folder.name
+            claim.note = "closed form (Sec. IV-C)"
+            break
         claims.append(claim)
     return claims
 
 
 def _comparison_claims(reference: Reference, stem: str, runs: list[Path]) -> list[Claim]:
     claims = []
+    comparisons = _read_all(runs, files.FDR_COMPARISON_CSV)
     for item in reference.comparisons:
         claim = Claim(
             ident=f"{stem}: {item.name}",
@@ -175,11 +177,7 @@ def _comparison_claims(reference: Reference, stem: str, runs: list[Path]) -> lis
             paper_value=item.paper_percent,
             unit="%",
         )
-        for folder in runs:
-            runs_ = RunStore(folder)
-            if not runs_.exists(files.FDR_COMPARISON_CSV):
-                continue
-            table = runs_.table(files.FDR_COMPARISON_CSV)
+        for folder, table in comparisons:
             hit = table[table["comparison"] == item.name]
             if len(hit):
                 row = hit.iloc[0]
@@ -200,11 +198,7 @@ def _success_claims(reference: Reference, stem: str, runs: list[Path]) -> list[C
     percentage points, the smallest (at least) or largest (up to) over the tasks, with the
     Newcombe hybrid-score interval of that task's difference."""
     claims = []
-    summaries = [
-        (f, RunStore(f).table(files.COSIM_SUMMARY_CSV))
-        for f in runs
-        if RunStore(f).exists(files.COSIM_SUMMARY_CSV)
-    ]
+    summaries = _read_all(runs, files.COSIM_SUMMARY_CSV)
     for item in reference.success_claims:
         for kind, number in _BOUND.findall(item.claim):
             paper = float(number)
