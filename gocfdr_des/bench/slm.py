@@ -13,9 +13,8 @@ def slm_benchmark(steps: int = 5, prompts: int = 3, threads: int | None = 1) -> 
     """``steps`` LoRA steps (batch 1) and ``prompts`` generations each way."""
     import torch
 
-    from gocfdr_des.slm.command import command_schema
     from gocfdr_des.slm.decoding import SchemaConstraint
-    from gocfdr_des.slm.evaluate import _scene
+    from gocfdr_des.slm.evaluate import task_schema
     from gocfdr_des.slm.registry import adapter_dir
     from gocfdr_des.slm.student import find_gguf, generate, load_base, load_student
     from gocfdr_des.slm.train import TrainConfig, encode_example, lora_model, train_step
@@ -44,7 +43,7 @@ def slm_benchmark(steps: int = 5, prompts: int = 3, threads: int | None = 1) -> 
     for name, cons in (("free", None), ("constrained", constraint)):
         tokens, wall = 0, 0.0
         for row in rows[:prompts]:
-            proc = cons.processor(command_schema(_scene(row["task"]))) if cons else None
+            proc = cons.processor(task_schema(row["task"])) if cons else None
             gen = generate(
                 student, tok, row["instruction"], max_new_tokens=96, logits_processor=proc
             )

@@ -14,6 +14,7 @@ intervals. Answers that are identical share one co-simulated episode.
 
 from __future__ import annotations
 
+import functools
 import json
 import time
 from dataclasses import asdict, dataclass
@@ -42,12 +43,16 @@ def wilson_interval(successes: int, n: int, z: float = 1.959964) -> tuple[float,
     return (max(0.0, centre - half), min(1.0, centre + half))
 
 
+VARIANTS = ("base", "base+constrained", "lora", "lora+constrained")
+"""The generated variants `gocfdr slm eval --variants` accepts (the teacher is always scored)."""
+
+
 @dataclass(frozen=True)
 class EvalConfig:
     prompts: int = 16
     max_new_tokens: int = 120
     seed: int = 0
-    variants: tuple[str, ...] = ("base", "base+constrained", "lora", "lora+constrained")
+    variants: tuple[str, ...] = VARIANTS
 
 
 def test_prompts(data: Path, count: int) -> list[dict[str, Any]]:
@@ -76,6 +81,13 @@ def _scene(task: str):
     from gocfdr_des.cosim.task.specs import task_spec
 
     return World.from_scene(task_spec(task).scene, 0.01)
+
+
+@functools.cache
+def task_schema(task: str) -> dict[str, Any]:
+    """The recovery command's JSON Schema for ``task``: it depends on the scene's names only,
+    so it is built once per task, not once per prompt."""
+    return command_schema(_scene(task))
 
 
 def run_with_command(row: dict[str, Any], text: str | None) -> dict[str, Any]:
@@ -129,7 +141,7 @@ def _generate_all(model, tokenizer, rows, constraint, config: EvalConfig, path: 
     todo = [r for r in rows if (r["task"], r["replication"]) not in done]
     with path.open("a") as fh:
         for row in tqdm(todo, desc=path.stem, unit="prompt"):
-            schema = command_schema(_scene(row["task"]))
+            schema = task_schema(row["task"])
             proc = constraint.processor(schema) if constraint else None
             gen = generate(
                 model,
@@ -180,6 +192,11 @@ def evaluate(data: Path, adapter: Path | None, out: Path, config: EvalConfig = E
     from gocfdr_des.slm.decoding import SchemaConstraint
     from gocfdr_des.slm.student import load_base
 
+    unknown = sorted(set(config.variants) - set(VARIANTS))
+    if unknown:
+        raise ValueError(
+            f"unknown --variants {', '.join(unknown)}; expected some of {', '.join(VARIANTS)}"
+        )
     out.mkdir(parents=True, exist_ok=True)
     rows = test_prompts(data, config.prompts)
     model, tok = load_base()
