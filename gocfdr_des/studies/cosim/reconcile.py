@@ -23,6 +23,7 @@ from __future__ import annotations
 from typing import Any
 
 import pandas as pd
+from tqdm import tqdm
 
 from gocfdr_des.scenario.loader import Scenario
 from gocfdr_des.studies.cosim.point import STOP_CATEGORY
@@ -89,17 +90,20 @@ def des_categories(scenario: Scenario) -> pd.DataFrame:
 
     rows: list[pd.DataFrame] = []
     sources: dict[tuple[str, str, str], str] = {}
-    for point in scenario.points:
+    jobs = [(point, fault) for point in scenario.points for fault in point.spec.cosim.faults]
+    # serial, after the episodes: a bar, so a long co-simulation run does not end in a stall
+    for point, fault in tqdm(
+        jobs, desc="FDR DES beside the co-simulation", unit="run", leave=False, disable=None
+    ):
         spec = point.spec
-        assert spec.fdr is not None and spec.cosim is not None
-        for fault in spec.cosim.faults:
-            fdr = spec.fdr.model_copy(update={"fault": fault})
-            des = spec.model_copy(update={"fdr": fdr, "cosim": None})
-            out = simulate_fdr_point(PointPayload(point.index, des, False))
-            faults = out[(out["kind"] == "fdr_fault") & out["recovered"].astype(bool)].copy()
-            faults["fault"] = fault
-            rows.append(faults)
-            sources[(fdr.framework, fdr.task, fault)] = fdr.execution_source()
+        assert spec.fdr is not None
+        fdr = spec.fdr.model_copy(update={"fault": fault})
+        des = spec.model_copy(update={"fdr": fdr, "cosim": None})
+        out = simulate_fdr_point(PointPayload(point.index, des, False))
+        faults = out[(out["kind"] == "fdr_fault") & out["recovered"].astype(bool)].copy()
+        faults["fault"] = fault
+        rows.append(faults)
+        sources[(fdr.framework, fdr.task, fault)] = fdr.execution_source()
     faults = pd.concat(rows, ignore_index=True)
     for c in FDR_CATEGORIES:
         faults[f"{c}_s"] = faults[f"{c}_s"].astype(float)
