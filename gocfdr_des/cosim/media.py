@@ -6,6 +6,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from pathlib import Path
 
+import mujoco
 import numpy as np
 from PIL import Image, ImageDraw
 
@@ -25,31 +26,80 @@ EVENT_LABELS = {
 }
 
 
+SCENE_FIELDS = (
+    "xpos",
+    "xquat",
+    "xmat",
+    "geom_xpos",
+    "geom_xmat",
+    "site_xpos",
+    "site_xmat",
+    "cam_xpos",
+    "cam_xmat",
+    "light_xpos",
+    "light_xdir",
+    "ten_wrapadr",
+    "ten_wrapnum",
+    "wrap_obj",
+    "wrap_xpos",
+    "flexvert_xpos",
+)
+"""The MjData fields that ``mjv_updateScene`` draws from (body and geom frames, sites, the
+fixed camera, lights, tendon paths, flex vertices): a recorded pose is these, copied."""
+
+
 @dataclass
 class EpisodeRecorder:
-    """Renders the world every ``1 / fps`` simulated seconds (call :meth:`maybe_capture`
-    each control tick)."""
+    """Records the world's pose every ``1 / fps`` simulated seconds (call
+    :meth:`maybe_capture` each control tick) and renders a recorded frame only when it is
+    asked for (:meth:`image`): an episode's keyframes and GIF need a fraction of its frames,
+    and a 400 x 300 frame takes about 0.25 s on the CPU. A frame rendered from its recorded
+    pose equals the one rendered at the time (test ``tests/cosim/test_media.py``)."""
 
     world: World
     width: int
     height: int
     fps: float
-    frames: list[tuple[float, np.ndarray]] = field(default_factory=list)
+    times_s: list[float] = field(default_factory=list)
+    _poses: list[dict[str, np.ndarray]] = field(default_factory=list)
+    _images: dict[int, np.ndarray] = field(default_factory=dict)
+    _fields: tuple[str, ...] = ()
+    _scratch: mujoco.MjData | None = None
     _next_s: float = 0.0
 
     def maybe_capture(self) -> None:
         now = self.world.time_s
         if now + 1e-9 < self._next_s:
             return
-        self.frames.append((now, self.world.render(self.width, self.height)))
+        data = self.world.data
+        if not self._fields:
+            self._fields = tuple(name for name in SCENE_FIELDS if getattr(data, name).size)
+        self._poses.append({name: getattr(data, name).copy() for name in self._fields})
+        self.times_s.append(now)
         self._next_s = now + 1.0 / self.fps
 
-    def frame_at(self, time_s: float) -> np.ndarray | None:
-        """The first recorded frame at or after ``time_s`` (a keyframe)."""
-        for t, image in self.frames:
+    def image(self, index: int) -> np.ndarray:
+        """Frame ``index`` (in capture order), rendered from its recorded pose once."""
+        if index not in self._images:
+            if self._scratch is None:
+                self._scratch = mujoco.MjData(self.world.model)
+            for name, values in self._poses[index].items():
+                getattr(self._scratch, name)[...] = values
+            self._images[index] = self.world.render(self.width, self.height, data=self._scratch)
+        return self._images[index]
+
+    def index_at(self, time_s: float) -> int | None:
+        """Index of the first recorded frame at or after ``time_s`` (a keyframe), else of
+        the last frame; None when nothing was recorded."""
+        for index, t in enumerate(self.times_s):
             if t >= time_s - 1e-9:
-                return image
-        return self.frames[-1][1] if self.frames else None
+                return index
+        return len(self.times_s) - 1 if self.times_s else None
+
+    def frame_at(self, time_s: float) -> np.ndarray | None:
+        """The image of :meth:`index_at`."""
+        index = self.index_at(time_s)
+        return None if index is None else self.image(index)
 
 
 def _overlay(
@@ -98,13 +148,17 @@ def write_media(
         path = out_dir / f"{stem}_{label.replace(' ', '_')}.png"
         _overlay(image, float(t), events, f"{title}: {label}").save(path)
         written.append(path)
-    frames = recorder.frames
+    times = recorder.times_s
+    shown = range(len(times))
     fault, end = events.get("fault_s"), events.get("recovery_end_s")
-    if fault is not None:  # the GIF shows the FDR: from just before the fault to after it
-        last = (end if end is not None else frames[-1][0]) + GIF_MARGIN_S
-        frames = [(t, im) for t, im in frames if fault - GIF_MARGIN_S <= t <= last]
-    if frames:
-        pictures = [_overlay(image, t, events, title).quantize(GIF_COLOURS) for t, image in frames]
+    if fault is not None and times:  # the GIF shows the FDR: from just before the fault on
+        last = (end if end is not None else times[-1]) + GIF_MARGIN_S
+        shown = [i for i in shown if fault - GIF_MARGIN_S <= times[i] <= last]
+    if shown:
+        pictures = [
+            _overlay(recorder.image(i), times[i], events, title).quantize(GIF_COLOURS)
+            for i in shown
+        ]
         path = out_dir / f"{stem}.gif"
         pictures[0].save(
             path,

@@ -310,8 +310,15 @@ class World:
         return [int(i) for i in self._grasp_welds[active]]
 
     # -------------------------------------------------------------- rendering
-    def render(self, width: int = 640, height: int = 480, camera: str = CAMERA_NAME) -> np.ndarray:
-        """Offscreen RGB image (height, width, 3) of ``camera``, uint8.
+    def render(
+        self,
+        width: int = 640,
+        height: int = 480,
+        camera: str = CAMERA_NAME,
+        data: mujoco.MjData | None = None,
+    ) -> np.ndarray:
+        """Offscreen RGB image (height, width, 3) of ``camera``, uint8, of this world's
+        state or of ``data`` (another MjData of the same model, e.g. a recorded pose).
 
         Needs an OpenGL backend; headless CPU rendering uses ``MUJOCO_GL=egl`` (set by
         importing :mod:`gocfdr_des.cosim` before ``mujoco``). Sizes above the model's
@@ -321,7 +328,7 @@ class World:
         if key not in self._renderers:
             self._renderers[key] = mujoco.Renderer(self.model, height=key[1], width=key[0])
         renderer = self._renderers[key]
-        renderer.update_scene(self.data, camera=camera)
+        renderer.update_scene(self.data if data is None else data, camera=camera)
         return renderer.render().copy()
 
     def close(self) -> None:
