@@ -150,3 +150,20 @@ def test_weld_attach_keeps_the_relative_pose(sorting_world: World) -> None:
     assert sorting_world.active_welds() == []
     mujoco.mj_resetData(sorting_world.model, sorting_world.data)
     sorting_world.reset()
+
+
+def test_built_models_are_copies_of_one_compile_that_step_like_a_fresh_compile() -> None:
+    first, _ = scenes.build_model("grocery_packing")
+    second, _ = scenes.build_model("grocery_packing")
+    assert first is not second
+    first.eq_data[:] += 1.0  # an episode's welds stay in its own model
+    assert not np.array_equal(first.eq_data, second.eq_data)
+    fresh = scenes.build_spec("grocery_packing")[0].compile()
+    states = []
+    for model in (second, fresh):
+        world = World(model, scenes.scene_layout("grocery_packing"))
+        robot = next(iter(world.robots.values()))
+        world.data.ctrl[robot.arm_actuators[:2]] += 0.5
+        world.run_for(0.5)
+        states.append(world.snapshot().state)
+    np.testing.assert_array_equal(states[0], states[1])  # bit for bit

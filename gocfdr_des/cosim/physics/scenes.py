@@ -18,6 +18,8 @@ Command line: ``python -m gocfdr_des.cosim.physics.scenes NAME [--render out.png
 from __future__ import annotations
 
 import argparse
+import copy
+import functools
 import itertools
 import os
 from dataclasses import dataclass
@@ -248,7 +250,23 @@ def build_spec(name: str, arm_self_collision: bool = False) -> tuple[mujoco.MjSp
 
 
 def build_model(name: str, arm_self_collision: bool = False) -> tuple[mujoco.MjModel, SceneLayout]:
-    """Compile scene ``name`` (see :func:`build_spec`)."""
+    """Scene ``name`` compiled (see :func:`build_spec`), as a model of the caller's own.
+
+    A process compiles each scene once (per models folder) and hands out copies
+    (``mj_copyModel``: the compiled model, byte for byte, in about a third of a compile's
+    time), so an episode may change its model (the grasp welds' ``eq_data``) without the
+    next episode seeing it.
+    """
+    model, layout = _compiled_scene(name, arm_self_collision, str(models_dir()))
+    return copy.copy(model), layout
+
+
+@functools.cache
+def _compiled_scene(
+    name: str, arm_self_collision: bool, models_folder: str
+) -> tuple[mujoco.MjModel, SceneLayout]:
+    """The one compile of a scene per process (``models_folder``: what the scene was read
+    from, so a changed ``$GOCFDR_COSIM_MODELS`` compiles again)."""
     spec, layout = build_spec(name, arm_self_collision)
     return spec.compile(), layout
 
