@@ -48,13 +48,30 @@ def render_points(scenario: Scenario) -> set[int]:
     return set(list(chosen.values())[: count * len(chosen)]) if count else set()
 
 
+EPISODES_PER_TASK = 5
+"""Episodes per pool task. A point's 25 episodes take 30-70 s on this machine, its
+rendered episode alone 10-40 s; in tasks of 5 the two workers finish within a few seconds
+of each other instead of one waiting out the last point."""
+
+
 def tasks(scenario: Scenario, out_dir: Path | None) -> list[Task]:
-    """One task per point, in point order; rendered points write media under ``out_dir``."""
+    """Each point's episodes in tasks of :data:`EPISODES_PER_TASK` (keyed
+    ``point-NNNNN-episodes-AAA-BBB``, indexed in point and episode order, so the rows come
+    back as one task per point would give them); the tasks with a rendered episode (media
+    under ``out_dir``) are submitted first, being the longest."""
     media = str(Path(out_dir) / files.MEDIA_DIR) if out_dir is not None else None
     rendered = render_points(scenario) if media else set()
-    return sweep.point_tasks(
-        scenario, lambda p: CosimPayload(p.index, p.spec, media, p.index in rendered)
-    )
+    count = scenario.spec.replications.count
+    found: list[Task] = []
+    for point in scenario.points:
+        for first in range(0, count, EPISODES_PER_TASK):
+            stop = min(first + EPISODES_PER_TASK, count)
+            payload = CosimPayload(
+                point.index, point.spec, media, point.index in rendered, first, stop
+            )
+            key = f"point-{point.index:05d}-episodes-{first:03d}-{stop - 1:03d}"
+            found.append(Task(len(found), key, payload))
+    return sorted(found, key=lambda t: not (t.payload.render and t.payload.first == 0))
 
 
 def result_tables(scenario: Scenario, rows: pd.DataFrame, points: pd.DataFrame) -> FdrRunResult:

@@ -36,10 +36,40 @@ STOP_CATEGORY = "stop"
 
 @dataclass(frozen=True)
 class CosimPayload:
+    """One task of a co-simulation run: episodes ``first``..``stop - 1`` of sweep point
+    ``index`` (all of them by default)."""
+
     index: int
     spec: ScenarioSpec
     media_dir: str | None = None  # write keyframes and a GIF of replication 0 here
     render: bool = False
+    first: int = 0
+    stop: int | None = None
+
+    @property
+    def replications(self) -> range:
+        count = self.spec.replications.count
+        return range(self.first, count if self.stop is None else min(self.stop, count))
+
+
+EPISODE_FLOAT_COLUMNS = (
+    "fault_at_s",
+    "collision_s",
+    "fdr_s",
+    "visible_s",
+    "detection_s",
+    "stop_s",
+    "execution_s",
+    "sim_time_s",
+    "request_s",
+    "start_s",
+    "end_s",
+    "fault_s",
+)
+"""Columns of the episode and stage rows that are times in seconds, possibly missing: they
+are stored as float64 whichever episodes a task holds (a task whose episodes all lack one
+would otherwise give the column Python ``None`` objects, and the concatenated table would
+depend on how the episodes were split into tasks)."""
 
 
 def framework_plan_for(spec: ScenarioSpec, fault: str) -> FrameworkPlan:
@@ -209,8 +239,8 @@ def run_episode_row(
 
 
 def simulate_cosim_point(payload: CosimPayload) -> pd.DataFrame:
-    """All episodes of one point; its episode settings and per-fault-kind plans are built
-    once, from the validated scenario."""
+    """The payload's episodes of one point (all of them by default); the episode settings
+    and per-fault-kind plans are built once per task, from the validated scenario."""
     from gocfdr_des.cosim.bridge import EpisodeConfig
 
     spec = payload.spec
@@ -226,9 +256,11 @@ def simulate_cosim_point(payload: CosimPayload) -> pd.DataFrame:
     config = EpisodeConfig.from_spec(spec)
     plans = {kind: framework_plan_for(spec, kind) for kind in spec.cosim.faults}
     rows: list[dict[str, Any]] = []
-    for replication in range(spec.replications.count):
+    for replication in payload.replications:
         media = payload.media_dir if payload.render and replication == 0 else None
         row, stages = run_episode_row(spec, replication, base, media, config=config, plans=plans)
         rows.append(row)
         rows.extend(stages)
-    return pd.DataFrame(rows)
+    frame = pd.DataFrame(rows)
+    floats = [c for c in EPISODE_FLOAT_COLUMNS if c in frame.columns]
+    return frame.astype(dict.fromkeys(floats, "float64"))
