@@ -68,6 +68,11 @@ class BarePhysics:
     stage_share: dict[str, float]
     """Share of ``mj_step``'s time per stage of :data:`MJ_STAGES`."""
 
+    @property
+    def step_share(self) -> float:
+        """Share of the run's wall time spent inside ``mj_step``."""
+        return self.real_time_factor / self.step_real_time_factor
+
 
 def bare_physics(task: str, seed: int) -> BarePhysics:
     """Run the nominal plan of ``task`` from the initial state of ``seed``: no DES, no scene
@@ -96,40 +101,66 @@ def bare_physics(task: str, seed: int) -> BarePhysics:
     return BarePhysics(sim_s / wall_s, sim_s / step_s, share)
 
 
-def cosim_benchmark(scenario: Path, seeds: int = 3) -> str:
+def cosim_benchmark(scenario: Path, seeds: int = 3, repeats: int = 3) -> str:
+    """Coupled GoC episodes against the bare physics of the same initial states, per task.
+
+    For each seed the coupled episode and its bare physics run ``repeats`` times,
+    alternating, and each keeps its best real-time factor: this shared machine's speed
+    drifts by up to 2x within a minute, and the best of a few alternating runs is the
+    figure least disturbed by the other tenants. The medians over the seeds are the
+    figures. Beside them, the ratio *at equal MuJoCo speed* divides the share of the wall
+    time that each side spends inside ``mj_step`` (MuJoCo's own timer): a slower moment of
+    the machine slows ``mj_step`` and the Python around it alike, so this ratio, the cost
+    of everything the coupling adds to the bare loop, hardly moves with the load.
+    """
     from gocfdr_des.studies.cosim.point import run_episode_row
 
     loaded = load_scenario(scenario, ["replications.count=1"])
     with _one_core() as pinned:
         lines = [
             f"benchmark: co-simulation real-time factor (simulated s / wall s, {pinned}, "
-            f"model build excluded, {seeds} seeds)"
+            f"model build excluded, {seeds} seeds, best of {repeats} alternating runs each)"
         ]
         for point in loaded.points:
             fdr = point.spec.fdr
             assert fdr is not None
             if fdr.framework != "goc" or fdr.task == "workpiece_sorting":
                 continue
-            coupled, bare, step, shares = [], [], [], []
+            coupled, bare, step, shares, equal_speed = [], [], [], [], []
             for replication in range(seeds):
-                timing: dict[str, float] = {}
-                base = {"point": point.index}
-                row, _ = run_episode_row(point.spec, replication, base, timing=timing)
-                coupled.append(timing["real_time_factor"])
-                physics = bare_physics(fdr.task, int(row["seed"]))
-                bare.append(physics.real_time_factor)
-                step.append(physics.step_real_time_factor)
-                shares.append(physics.stage_share)
+                runs: list[tuple[float, float]] = []
+                physics_runs: list[BarePhysics] = []
+                for _ in range(repeats):
+                    timing: dict[str, float] = {}
+                    row, _ = run_episode_row(point.spec, replication, {"point": 0}, timing=timing)
+                    run_s = timing["wall_s"] - timing["build_s"]
+                    runs.append((timing["real_time_factor"], timing["step_s"] / run_s))
+                    physics_runs.append(bare_physics(fdr.task, int(row["seed"])))
+                best = max(physics_runs, key=lambda b: b.real_time_factor)
+                coupled.append(max(r for r, _ in runs))
+                bare.append(best.real_time_factor)
+                step.append(max(b.step_real_time_factor for b in physics_runs))
+                shares.append(best.stage_share)
+                coupled_share = statistics.median(share for _, share in runs)
+                bare_share = statistics.median(b.step_share for b in physics_runs)
+                equal_speed.append(coupled_share / bare_share)
             median, ratio = (
                 statistics.median(coupled),
                 statistics.median(coupled) / statistics.median(bare),
             )
+            at_equal_speed = statistics.median(equal_speed)
             lines.append(
                 f"{fdr.task:20s} coupled GoC episode with faults: median {median:5.1f}x "
                 f"(min {min(coupled):5.1f}x; target >= {TARGET_REAL_TIME_FACTOR:g}x: "
                 f"{_verdict(median >= TARGET_REAL_TIME_FACTOR)}); bare physics: median "
                 f"{statistics.median(bare):5.1f}x; ratio {ratio:.2f} "
                 f"(target >= {TARGET_BARE_RATIO:g}: {_verdict(ratio >= TARGET_BARE_RATIO)})"
+            )
+            lines.append(
+                f"{'':20s} ratio at equal MuJoCo speed (mj_step's share of the wall time, coupled "
+                f"over bare): median {at_equal_speed:.2f} (seeds "
+                f"{', '.join(f'{r:.2f}' for r in equal_speed)}; target >= "
+                f"{TARGET_BARE_RATIO:g}: {_verdict(at_equal_speed >= TARGET_BARE_RATIO)})"
             )
             stages = ", ".join(
                 f"{name} {statistics.median(s[name] for s in shares):.0%}" for name, _ in MJ_STAGES

@@ -113,8 +113,10 @@ def run_episode_row(
 ) -> tuple[dict[str, Any], list[dict]]:
     """One episode as its row and stage rows; ``config`` and the per-fault-kind ``plans``
     are the point's (built here when not given). Wall-clock figures are measurements of the
-    machine, not results: they go into ``timing`` (``build_s``, ``wall_s``,
+    machine, not results: they go into ``timing`` (``build_s``, ``wall_s``, ``step_s``,
     ``real_time_factor``) when one is given (the benchmarks), never into the row."""
+    import mujoco
+
     from gocfdr_des.cosim.bridge import CosimEpisode, EpisodeConfig
 
     fdr = spec.fdr
@@ -130,6 +132,8 @@ def run_episode_row(
     wall0 = time.perf_counter()
     episode = CosimEpisode(config, plan, draws, record_media=bool(media_dir), strategy=strategy)
     built_s = time.perf_counter() - wall0
+    step_timer = episode.world.data.timer[mujoco.mjtTimer.mjTIMER_STEP]
+    step0_s = step_timer.duration
     result = episode.run()
     wall_s = time.perf_counter() - wall0
     t = result.timeline
@@ -138,6 +142,7 @@ def run_episode_row(
             build_s=built_s,
             wall_s=wall_s,
             real_time_factor=result.sim_time_s / max(wall_s - built_s, 1e-9),
+            step_s=step_timer.duration - step0_s,  # inside mj_step (MuJoCo's own timer)
         )
 
     def since_fault(value: float | None) -> float | None:
