@@ -74,9 +74,23 @@ class SimPyClock:
 
     env: simpy.Environment
 
-    def event(self, period_s: float) -> simpy.Event:
-        """A timeout of one control period on the SimPy clock."""
-        return self.env.timeout(period_s)
+    def event(self, period_s: float) -> simpy.Event | None:
+        """A timeout of one control period on the SimPy clock, or None when the clock was
+        moved to the end of the period in place.
+
+        The in-place move is taken when no other event is scheduled before the period's end
+        or at it (``env.peek()`` later than ``env.now + period_s``). Then the timeout would
+        be the next event to pop, at the same instant ``env.now + period_s``, and nothing
+        else would run before the loop resumed; setting the environment's clock is that
+        same step without the event (about 4 us of SimPy per control tick, a tenth of what
+        the coupling costs). Every other event keeps its time and its order.
+        """
+        env = self.env
+        end_s = env.now + period_s
+        if env.peek() > end_s:
+            env._now = end_s  # SimPy's clock: what popping the timeout would set it to
+            return None
+        return env.timeout(period_s)
 
     def advance(self, period_s: float) -> Process[None]:
         """Wait one control period on the SimPy clock."""
