@@ -120,7 +120,14 @@ def _cmd_report(args: argparse.Namespace) -> int:
 def _cmd_batch(args: argparse.Namespace) -> int:
     from gocfdr_des.studies.batch import run_batch
 
-    for out in run_batch(args.scenario, args.out_root, force=args.force, progress=not args.quiet):
+    runs = run_batch(
+        args.scenario,
+        args.out_root,
+        force=args.force,
+        progress=not args.quiet,
+        workers=args.workers,
+    )
+    for out in runs:
         if args.quiet:
             continue
         print(f"wrote {out}/report.md", file=sys.stderr)
@@ -251,6 +258,13 @@ def build_parser() -> argparse.ArgumentParser:
         "--force",
         action="store_true",
         help="rewrite report folders that hold a run of another configuration",
+    )
+    p.add_argument(
+        "--workers",
+        type=int,
+        default=None,
+        help="processes: the quick scenarios side by side, and each co-simulation's pool "
+        "(default: one per core)",
     )
     p.set_defaults(func=_cmd_batch)
 

@@ -7,16 +7,31 @@ order is by study kind (latency, then fdr, then cosim) and, within a kind, by th
 simulated units (points x replications), so the paper's tables are done within the first
 minute and the long MuJoCo batches come at the end. The batch bar counts those units, so
 its rate and time left reflect the work, not the number of files.
+
+The scenarios of seconds (every kind but the co-simulation) run side by side, one per core,
+each on one core (the serial executor): most have a few points, so a pool per scenario
+would spend its time starting workers and then waiting on one core while the report is
+drawn. The largest of them starts first, the others follow cheapest first. The
+co-simulation scenarios then run one after the other, each on a pool of every core. The
+results do not depend on this: the same seed gives the same results whatever the executor.
 """
 
 from __future__ import annotations
 
 from collections.abc import Sequence
+from concurrent.futures import as_completed
 from pathlib import Path
 
 from tqdm import tqdm
 
+from gocfdr_des.errors import ScenarioError
 from gocfdr_des.scenario.loader import Scenario, load_scenario
+from gocfdr_des.studies.executors import (
+    default_workers,
+    local_pool,
+    main_script_hidden,
+    terminate_workers,
+)
 from gocfdr_des.studies.registry import STUDY_KINDS, kind_of
 
 #: how much one replication of one point costs, relative to the latency kind (measured
@@ -41,31 +56,95 @@ def units_of(scenario: Scenario) -> int:
     return len(scenario.points) * scenario.spec.replications.count * KIND_UNIT_COST[kind]
 
 
+SIDE_BY_SIDE_KINDS = ("latency", "fdr", "sensitivity")
+"""Study kinds whose scenarios run side by side, one core each (see the module docstring)."""
+
+
 def run_batch(
     paths: Sequence[str | Path],
     out_root: str | Path,
     *,
     force: bool = False,
     progress: bool = True,
+    workers: int | None = None,
 ) -> list[Path]:
     """Run every scenario file into ``out_root`` (see the module docstring); returns the
-    run folders in the order they ran."""
+    run folders in the planned order. ``workers``: scenarios side by side and the
+    co-simulation pools' size (default: one per core; 1 runs everything in turn)."""
     from gocfdr_des.studies.run import run
 
+    if workers is not None and (
+        isinstance(workers, bool) or not isinstance(workers, int) or workers < 1
+    ):
+        raise ScenarioError(
+            f"workers must be a positive integer, got {workers!r}", path="--workers"
+        )
     scenarios = planned_order([load_scenario(p) for p in paths])
     root = Path(out_root)
-    done: list[Path] = []
     total = sum(units_of(s) for s in scenarios)
+    quick = [s for s in scenarios if kind_of(s.spec).name in SIDE_BY_SIDE_KINDS]
+    quick_ids = {id(s) for s in quick}
     with tqdm(total=total, desc="reports", unit="unit", disable=not progress, position=0) as bar:
+        _run_side_by_side(quick, root, force, bar, workers or default_workers())
         for scenario in scenarios:
-            source = Path(scenario.source)
-            out = root / source.parent.name / source.stem
-            bar.set_postfix_str(f"{source.parent.name}/{source.stem}")
-            run(scenario, out, progress=progress, force=force)  # its points bar below
+            if id(scenario) in quick_ids:
+                continue
+            bar.set_postfix_str(_label(scenario))
+            run(scenario, _out_dir(root, scenario), progress=progress, force=force, workers=workers)
             bar.update(units_of(scenario))
-            done.append(out)
     write_group_claims(scenarios, root)
-    return done
+    return [_out_dir(root, s) for s in scenarios]
+
+
+def _label(scenario: Scenario) -> str:
+    source = Path(scenario.source)
+    return f"{source.parent.name}/{source.stem}"
+
+
+def _out_dir(root: Path, scenario: Scenario) -> Path:
+    source = Path(scenario.source)
+    return root / source.parent.name / source.stem
+
+
+def run_one_serial(source: str, out_dir: str, force: bool) -> str:
+    """One scenario file on the serial executor, without progress bars (a batch worker)."""
+    from gocfdr_des.studies.run import run
+
+    run(source, out_dir, progress=False, force=force, executor="serial")
+    return out_dir
+
+
+def _run_side_by_side(
+    scenarios: Sequence[Scenario], root: Path, force: bool, bar: tqdm, workers: int
+) -> None:
+    """Run ``scenarios`` on ``workers`` processes, one scenario per process at a time: the
+    largest first, the rest cheapest first (their planned order)."""
+    if not scenarios:
+        return
+    largest = max(scenarios, key=units_of)
+    order = [largest, *(s for s in scenarios if s is not largest)]
+    if workers == 1 or len(order) == 1:
+        for scenario in order:
+            run_one_serial(str(scenario.source), str(_out_dir(root, scenario)), force)
+            bar.set_postfix_str(_label(scenario))
+            bar.update(units_of(scenario))
+        return
+    pool = local_pool(min(workers, len(order)))
+    try:
+        with main_script_hidden():
+            futures = {
+                pool.submit(run_one_serial, str(s.source), str(_out_dir(root, s)), force): s
+                for s in order
+            }
+        for future in as_completed(futures):
+            future.result()  # a failed scenario stops the batch with its error
+            bar.set_postfix_str(_label(futures[future]))
+            bar.update(units_of(futures[future]))
+    except BaseException:
+        terminate_workers(pool)
+        raise
+    finally:
+        pool.shutdown(wait=True, cancel_futures=True)
 
 
 def write_group_claims(scenarios: Sequence[Scenario], root: Path) -> list[Path]:

@@ -168,7 +168,7 @@ def _exit_when_parent_dies(run_pid: int) -> None:
 
 
 @contextlib.contextmanager
-def _main_script_hidden() -> Iterator[None]:
+def main_script_hidden() -> Iterator[None]:
     """Start workers without re-running the user's script.
 
     forkserver and spawn workers re-import ``__main__`` from its file; a script that calls
@@ -194,18 +194,24 @@ def _run_serial(pending: Sequence[tuple[int, Task]], fn: PointFn) -> Completed:
         yield position, fn(task.payload)
 
 
-def _run_processes(
-    pending: Sequence[tuple[int, Task]], fn: PointFn, workers: int | None
-) -> Completed:
-    max_workers = min(workers or default_workers(), len(pending))
-    pool = ProcessPoolExecutor(
+def local_pool(max_workers: int) -> ProcessPoolExecutor:
+    """A process pool as the sweeps use it: workers started by forkserver (or spawn) from a
+    server that has imported the simulator, each ending when the process that started the
+    run dies. Callers stop it with :func:`terminate_workers` on an error or interrupt."""
+    return ProcessPoolExecutor(
         max_workers=max_workers,
         mp_context=_mp_context(),
         initializer=_exit_when_parent_dies,
         initargs=(os.getpid(),),
     )
+
+
+def _run_processes(
+    pending: Sequence[tuple[int, Task]], fn: PointFn, workers: int | None
+) -> Completed:
+    pool = local_pool(min(workers or default_workers(), len(pending)))
     try:
-        with _main_script_hidden():
+        with main_script_hidden():
             futures: dict[Future[pd.DataFrame], int] = {
                 pool.submit(fn, task.payload): position for position, task in pending
             }
@@ -216,14 +222,15 @@ def _run_processes(
                 yield futures[future], future.result()
     except BaseException:
         # An interrupt or an error: stop the workers now, do not wait for running points.
-        _terminate_workers(pool)
+        terminate_workers(pool)
         raise
     finally:
         # Reached on success, on an error from fn or the store, and on generator close.
         pool.shutdown(wait=True, cancel_futures=True)
 
 
-def _terminate_workers(pool: ProcessPoolExecutor) -> None:
+def terminate_workers(pool: ProcessPoolExecutor) -> None:
+    """Stop a pool's workers now (running tasks are lost), waiting up to 5 s for each."""
     processes = list((getattr(pool, "_processes", None) or {}).values())
     for process in processes:
         with contextlib.suppress(Exception):
@@ -304,6 +311,7 @@ def run_tasks(
     resume: bool = False,
     progress: bool = True,
     desc: str = "sweep",
+    unit: str = "point",
 ) -> list[pd.DataFrame]:
     """Run ``fn(task.payload)`` for every task and return the frames in task order.
 
@@ -337,7 +345,7 @@ def run_tasks(
         total=len(task_list),
         initial=len(results),
         desc=desc,
-        unit="point",
+        unit=unit,
         disable=not progress,
         dynamic_ncols=True,
     )

@@ -34,6 +34,8 @@ class StudyKind:
     tables: Callable[[Scenario, pd.DataFrame, pd.DataFrame], Any]
     write: Callable[[Scenario, Any, Path], None]
     report: Callable[[Path], Path]
+    task_unit: str = "point"
+    """What one task of ``tasks`` is, for the progress bar."""
 
 
 @dataclass

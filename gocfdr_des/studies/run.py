@@ -96,6 +96,7 @@ def _run(
             store=point_store,
             executor=chosen,
             desc=scenario.name,
+            unit=kind.task_unit,
             **options,
         )
     except KeyboardInterrupt:

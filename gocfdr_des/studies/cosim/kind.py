@@ -113,4 +113,5 @@ KIND = StudyKind(
     tables=result_tables,
     write=write,
     report=write_cosim_reports,
+    task_unit="task",  # of EPISODES_PER_TASK episodes
 )
