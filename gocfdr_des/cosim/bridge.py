@@ -291,9 +291,12 @@ class CosimEpisode:
         if self.timeline.collision_s is not None:
             return
         data = self.world.data
-        if data.ncon == 0:
+        count = data.ncon
+        if count == 0:
             return
-        pairs = data.contact.geom[: data.ncon]
+        pairs = data.contact.geom[:count]
+        if not self._is_human[pairs].any():  # the usual case: the human touches nothing
+            return
         hit = self._robot_human_pair[pairs[:, 0], pairs[:, 1]]
         if hit.any():
             self.timeline.collision_s = self.world.time_s

@@ -155,6 +155,7 @@ class SceneGraphBuilder:
         self.nodes = tuple(self._make_nodes())
         model = world.model
         self._geoms = np.concatenate([n.geoms for n in self.nodes])
+        self._local_aabbs = model.geom_aabb[self._geoms]  # the model's: fixed
         self._geom_node = np.full(model.ngeom, -1)
         for i, node in enumerate(self.nodes):
             self._geom_node[node.geoms] = i
@@ -239,7 +240,7 @@ class SceneGraphBuilder:
     def compute(self) -> SceneGraph:
         """The scene graph of the world's current state."""
         model, data = self.world.model, self.world.data
-        centres, halves = geom_aabbs_m(model, data, self._geoms)
+        centres, halves = geom_aabbs_m(model, data, self._geoms, self._local_aabbs)
         # least gap over the geom pairs of each considered node pair
         pair_gap = np.minimum.reduceat(
             aabb_pair_gaps_m(centres, halves, self._gap_first, self._gap_second),
@@ -259,7 +260,7 @@ class SceneGraphBuilder:
 
         triplets: list[Triplet] = []
         near_pairs: list[tuple[int, int, str | None]] = []
-        near = np.flatnonzero(~(pair_gap > self._pair_limit_m)).tolist()  # in pair order
+        near = np.nonzero(~(pair_gap > self._pair_limit_m))[0].tolist()  # in pair order
         for k in near:
             i, j = self._pairs[k]
             touch = (i, j) in touching

@@ -29,14 +29,19 @@ def body_collision_geoms(model: mujoco.MjModel, bodies: np.ndarray | list[int]) 
 
 
 def geom_aabbs_m(
-    model: mujoco.MjModel, data: mujoco.MjData, geoms: np.ndarray
+    model: mujoco.MjModel,
+    data: mujoco.MjData,
+    geoms: np.ndarray,
+    local: np.ndarray | None = None,
 ) -> tuple[np.ndarray, np.ndarray]:
     """World-frame axis-aligned boxes of ``geoms``: centres (n, 3) and half-sizes (n, 3).
 
-    The geom's local bounding box (``model.geom_aabb``) is rotated into the world frame and
-    re-boxed, so the result bounds the geom conservatively.
+    The geom's local bounding box (``model.geom_aabb``; ``local``: those rows of it, taken
+    once by a caller that asks often) is rotated into the world frame and re-boxed, so the
+    result bounds the geom conservatively.
     """
-    local = model.geom_aabb[geoms]
+    if local is None:
+        local = model.geom_aabb[geoms]
     rot = data.geom_xmat[geoms].reshape(-1, 3, 3)
     centres = data.geom_xpos[geoms] + np.einsum("nij,nj->ni", rot, local[:, :3])
     halves = np.einsum("nij,nj->ni", np.abs(rot), local[:, 3:])
@@ -78,7 +83,7 @@ def contact_geom_pairs(data: mujoco.MjData) -> np.ndarray:
     n = data.ncon
     if n == 0:
         return np.zeros((0, 2), dtype=int)
-    return np.stack((data.contact.geom1[:n], data.contact.geom2[:n]), axis=1)
+    return data.contact.geom[:n].copy()  # (geom1, geom2) per contact, as one array
 
 
 def tilt_rad(quat: np.ndarray) -> float:
