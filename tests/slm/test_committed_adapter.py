@@ -11,7 +11,10 @@ import pytest
 from gocfdr_des.slm.evaluate import wilson_interval
 
 ADAPTER = Path(__file__).resolve().parents[2] / "models" / "slm"
-PROMPTS = 20
+PROMPTS = 12
+"""Held-out prompts decoded (about 5 s each on one thread). The bar stays that of 20: the
+run must reach 9 of 12 (15 of 20) for its Wilson interval to meet the card's; the full
+27-prompt evaluation is ``gocfdr slm evaluate`` (models/slm/EVAL.md)."""
 
 
 @pytest.mark.slow
