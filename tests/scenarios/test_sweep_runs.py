@@ -200,3 +200,36 @@ def test_pooled_mean_ci_is_centred_and_needs_two_replications() -> None:
     _, lo, hi = pooled_mean_ci(x, pd.Series(range(4)), 0.95)
     ci = mean_ci(x.to_numpy(), 0.95)
     assert (lo, hi) == pytest.approx((ci.low, ci.high))
+
+
+def test_summary_intervals_equal_the_per_group_pooled_intervals_to_the_bit() -> None:
+    """The summary table sums every group's replications in one group-by; its intervals
+    must be those of :func:`pooled_mean_ci` on each group alone, bit for bit."""
+    from gocfdr_des.studies.latency.tables import pooled_mean_ci, summary_table
+
+    rng = np.random.default_rng(7)
+    n = 3000
+    faults = pd.DataFrame(
+        {
+            "point": rng.integers(0, 3, n),
+            "scheme": rng.choice(["edge", "local_task"], n),
+            "stage": rng.choice(["uplink", "end_to_end"], n),
+            "replication": rng.integers(0, 40, n),
+            "latency_ms": rng.lognormal(3.0, 1.0, n) * 1e3 / 7.0,
+        }
+    )
+    faults = faults[~((faults["point"] == 2) & (faults["replication"] % 3 == 0))]  # gaps
+    points = pd.DataFrame({"point": [0, 1, 2]})
+    table = summary_table(faults, points, deadline_s=0.5, quantiles=[0.5, 0.95], confidence=0.95)
+    for row in table.itertuples():
+        group = faults[
+            (faults["point"] == row.point)
+            & (faults["scheme"] == row.scheme)
+            & (faults["stage"] == row.stage)
+        ]
+        _, low_ms, high_ms = pooled_mean_ci(group["latency_ms"], group["replication"], 0.95)
+        assert (row.mean_ci_low_ms, row.mean_ci_high_ms) == (
+            low_ms / 1e3 * 1e3,
+            high_ms / 1e3 * 1e3,
+        )
+        assert row.replications == group["replication"].nunique()

@@ -9,6 +9,7 @@ faults of one replication as independent).
 
 from __future__ import annotations
 
+import functools
 import math
 from typing import Any
 
@@ -91,18 +92,53 @@ def pooled_mean_ci(
     ``d_r = S_r - mean N_r`` (the delta method), and the interval uses Student t with
     ``R - 1`` degrees of freedom. With one replication there is no interval (nan).
     """
-    from scipy import stats
-
     grouped = values.groupby(replications)
-    sums, counts = grouped.sum().to_numpy(), grouped.size().to_numpy()
+    return pooled_mean_ci_of(grouped.sum().to_numpy(), grouped.size().to_numpy(), confidence)
+
+
+def pooled_mean_ci_of(
+    sums: np.ndarray, counts: np.ndarray, confidence: float
+) -> tuple[float, float, float]:
+    """:func:`pooled_mean_ci` from the per-replication sums ``S_r`` and counts ``N_r``
+    (replications in ascending order)."""
     mean = float(sums.sum() / counts.sum())
     reps = len(sums)
     if reps < 2:
         return mean, math.nan, math.nan
     residuals = sums - mean * counts
     variance = residuals.var(ddof=1) / (reps * counts.mean() ** 2)
-    half = float(stats.t.ppf(0.5 + confidence / 2, reps - 1) * math.sqrt(variance))
+    half = float(_student_t(0.5 + confidence / 2, reps - 1) * math.sqrt(variance))
     return mean, mean - half, mean + half
+
+
+@functools.cache
+def _student_t(probability: float, dof: int) -> float:
+    """Student t quantile (scipy's), kept per (probability, degrees of freedom): a summary
+    table asks for the same one in every group."""
+    from scipy import stats
+
+    return float(stats.t.ppf(probability, dof))
+
+
+def _replication_sums(faults: pd.DataFrame) -> dict[tuple, tuple[np.ndarray, np.ndarray]]:
+    """Per (point, scheme, stage): the latency sums and counts of each replication, in
+    ascending replication order, from one group-by over all faults. pandas sums each group
+    in row order (compensated), as the per-group ``groupby(replication)`` of
+    :func:`pooled_mean_ci` does, so the sums are the same to the bit."""
+    grouped = faults.groupby([*KEY_COLUMNS, "replication"], sort=True)["latency_ms"]
+    sums, sizes = grouped.sum(), grouped.size()
+    index = sums.index
+    keys = list(
+        zip(*(index.get_level_values(i).tolist() for i in range(len(KEY_COLUMNS))), strict=True)
+    )
+    sum_values, size_values = sums.to_numpy(), sizes.to_numpy()
+    out: dict[tuple, tuple[np.ndarray, np.ndarray]] = {}
+    start = 0
+    for end in range(1, len(keys) + 1):
+        if end == len(keys) or keys[end] != keys[start]:
+            out[keys[start]] = (sum_values[start:end], size_values[start:end])
+            start = end
+    return out
 
 
 def summary_table(
@@ -116,18 +152,20 @@ def summary_table(
     """Per point, scheme and stage: mean (CI over replications), std, quantiles with CIs,
     deadline-miss probability (Wilson) and the replication count; latencies in ms."""
     rows = []
+    pooled = _replication_sums(faults)
     for (point, scheme, stage), frame in faults.groupby(KEY_COLUMNS, sort=False):
         values_s = frame["latency_ms"].to_numpy() / 1e3
         stats = summarize(
             values_s, deadline_s=deadline_s, quantiles=quantiles, confidence=confidence
         )
-        _, low_ms, high_ms = pooled_mean_ci(frame["latency_ms"], frame["replication"], confidence)
+        sums, counts = pooled[(point, scheme, stage)]
+        _, low_ms, high_ms = pooled_mean_ci_of(sums, counts, confidence)
         stats["mean_ci_low"], stats["mean_ci_high"] = low_ms / 1e3, high_ms / 1e3
         row: dict[str, Any] = {
             "point": point,
             "scheme": scheme,
             "stage": stage,
-            "replications": frame["replication"].nunique(),
+            "replications": len(sums),  # the replications with a fault in this group
         }
         for key, value in stats.items():
             if key == "n":
