@@ -18,7 +18,8 @@ results do not depend on this: the same seed gives the same results whatever the
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+import contextlib
+from collections.abc import Iterator, Sequence
 from concurrent.futures import as_completed
 from pathlib import Path
 
@@ -90,7 +91,14 @@ def run_batch(
             if id(scenario) in quick_ids:
                 continue
             bar.set_postfix_str(_label(scenario))
-            run(scenario, _out_dir(root, scenario), progress=progress, force=force, workers=workers)
+            with _naming(scenario):
+                run(
+                    scenario,
+                    _out_dir(root, scenario),
+                    progress=progress,
+                    force=force,
+                    workers=workers,
+                )
             bar.update(units_of(scenario))
     write_group_claims(scenarios, root)
     return [_out_dir(root, s) for s in scenarios]
@@ -106,11 +114,26 @@ def _out_dir(root: Path, scenario: Scenario) -> Path:
     return root / source.parent.name / source.stem
 
 
-def run_one_serial(source: str, out_dir: str, force: bool) -> str:
-    """One scenario file on the serial executor, without progress bars (a batch worker)."""
+@contextlib.contextmanager
+def _naming(scenario: Scenario) -> Iterator[None]:
+    """Bad input found while a scenario runs names that scenario's file (several run at
+    once, so the progress bar cannot say which one failed)."""
+    try:
+        yield
+    except ScenarioError as error:
+        if error.source is not None:
+            raise
+        named = ScenarioError(error.args[0], source=str(scenario.source))
+        named.path = error.path
+        raise named from error
+
+
+def run_one_serial(scenario: Scenario, out_dir: str, force: bool) -> str:
+    """One loaded scenario on the serial executor, without progress bars (a batch worker)."""
     from gocfdr_des.studies.run import run
 
-    run(source, out_dir, progress=False, force=force, executor="serial")
+    with _naming(scenario):
+        run(scenario, out_dir, progress=False, force=force, executor="serial")
     return out_dir
 
 
@@ -125,7 +148,7 @@ def _run_side_by_side(
     order = [largest, *(s for s in scenarios if s is not largest)]
     if workers == 1 or len(order) == 1:
         for scenario in order:
-            run_one_serial(str(scenario.source), str(_out_dir(root, scenario)), force)
+            run_one_serial(scenario, str(_out_dir(root, scenario)), force)
             bar.set_postfix_str(_label(scenario))
             bar.update(units_of(scenario))
         return
@@ -133,8 +156,7 @@ def _run_side_by_side(
     try:
         with main_script_hidden():
             futures = {
-                pool.submit(run_one_serial, str(s.source), str(_out_dir(root, s)), force): s
-                for s in order
+                pool.submit(run_one_serial, s, str(_out_dir(root, s)), force): s for s in order
             }
         for future in as_completed(futures):
             future.result()  # a failed scenario stops the batch with its error

@@ -37,3 +37,17 @@ def test_batch_refuses_a_bad_worker_count(tmp_path, workers) -> None:
     with pytest.raises(ScenarioError, match="workers must be a positive integer") as caught:
         run_batch(QUICK, tmp_path, progress=False, workers=workers)
     assert caught.value.path == "--workers"
+
+
+def test_an_error_while_a_scenario_runs_names_its_file(tmp_path, monkeypatch) -> None:
+    import gocfdr_des.studies.run as run_module
+
+    def refuse(*args, **kwargs):
+        raise ScenarioError("value 3 breaks the rule", path="cosim.horizon")
+
+    monkeypatch.setattr(run_module, "run", refuse)
+    with pytest.raises(ScenarioError) as caught:
+        run_batch(QUICK[:1], tmp_path, progress=False, workers=1)
+    assert caught.value.path == "cosim.horizon"
+    assert str(caught.value).startswith(str(QUICK[0]))
+    assert "cosim.horizon: value 3 breaks the rule" in str(caught.value)
