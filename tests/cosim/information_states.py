@@ -1,5 +1,5 @@
-"""Stopped task-level states for the recovery-information tests (built without running
-physics, so they are fast): a world, the recovery context at the stop."""
+"""Stopped task-level states for the recovery tests (a short settle of the physics, no task
+execution, so they are fast): a world, the recovery context at the stop."""
 
 from __future__ import annotations
 

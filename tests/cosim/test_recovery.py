@@ -10,6 +10,7 @@ from dataclasses import replace
 import mujoco
 import numpy as np
 import pytest
+from information_states import palletising_out_of_order
 
 from gocfdr_des.cosim.detection import Detection
 from gocfdr_des.cosim.episode import DetectorHook
@@ -28,7 +29,6 @@ from gocfdr_des.cosim.runner import EpisodeHook, PlanRunner
 from gocfdr_des.cosim.scene_graph import SceneGraphBuilder
 from gocfdr_des.cosim.task.initial_state import make_world
 from gocfdr_des.cosim.task.plans import PlanStep, nominal_plan
-from gocfdr_des.cosim.task.predicates import support_top_z_m
 from gocfdr_des.cosim.task.success import SETTLE_S, check_success
 from gocfdr_des.cosim.triplets import Triplet
 from gocfdr_des.cosim.twin import (
@@ -126,26 +126,9 @@ def test_placement_noise_is_corrected(task: str) -> None:
     assert report.success, report.reasons
 
 
-def _palletising_out_of_order() -> tuple[World, RecoveryContext]:
-    """The small parcel was put on the pallet deck, where the large one belongs."""
-    world = make_world("parcel_palletising", 1)
-    plan = nominal_plan(world, "parcel_palletising")
-    pallet = world.body_pos_m("pallet")
-    deck_z = support_top_z_m(world, "pallet")
-    world.set_object_pose(
-        "small_parcel", np.array([pallet[0], pallet[1], deck_z + 0.026]), np.array([1.0, 0, 0, 0])
-    )
-    world.run_for(0.3)
-    place_small = next(i for i, s in enumerate(plan) if s.label == "left: place(small_parcel)")
-    missing = (Triplet("small parcel", "standing on", "medium parcel"),)
-    detection = Detection("task", world.time_s, place_small, missing, 0)
-    context = RecoveryContext("parcel_palletising", "task", detection, "left", place_small, plan)
-    return world, context
-
-
 @pytest.mark.slow
 def test_palletising_order_is_restored() -> None:
-    world, context = _palletising_out_of_order()
+    world, context = palletising_out_of_order()
     proposal = SymbolicReplanner().propose(world, context, (), np.random.default_rng(0))
     moves = [
         (a["object"], a["target"])
@@ -320,7 +303,7 @@ def test_feedback_adds_clearance_and_same_seed_gives_same_proposals() -> None:
     assert planner.clearance_m(feedback, np.random.default_rng(5)) == pytest.approx(
         plain + 0.031 + planner.clearance_step_m
     )
-    task_first = _palletising_out_of_order()
+    task_first = palletising_out_of_order()
     a = SymbolicReplanner().propose(*task_first, (), np.random.default_rng(1))
     b = SymbolicReplanner().propose(*task_first, (), np.random.default_rng(2))
     assert a.output_text == b.output_text

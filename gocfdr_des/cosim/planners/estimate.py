@@ -123,7 +123,7 @@ def full_state_estimate(world: World, task: str) -> SceneEstimate:
         )
     holder, human_held = grasp_state(world)
     why_not = {
-        p.obj: why_not_related(world, p.obj, p.relation, p.support or p.target)
+        p.obj: why_not_related(world, p.obj, p.relation, p.support_body)
         for p in task_spec(task).placements
     }
     return SceneEstimate(

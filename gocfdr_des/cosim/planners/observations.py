@@ -48,7 +48,7 @@ from gocfdr_des.cosim.planners.estimate import (
 )
 from gocfdr_des.cosim.planners.footprints import box_at
 from gocfdr_des.cosim.planners.symbolic import task_jobs
-from gocfdr_des.cosim.triplets import caption_of
+from gocfdr_des.cosim.triplets import Triplet, caption_of
 from gocfdr_des.cosim.twin import body_box_m, table_top_z_m
 from gocfdr_des.frameworks import prompts
 from gocfdr_des.scenario.fdr_schema import TaskConfig, TaskObject
@@ -147,14 +147,14 @@ def keypoint_estimate(world: World, context: RecoveryContext, task: TaskConfig) 
     return SceneEstimate("keypoints", objects, holder, human_held, why_not)
 
 
-def _evidence_objects(world: World, context: RecoveryContext) -> dict[str, str]:
+def _evidence_objects(world: World, context: RecoveryContext) -> dict[str, Triplet]:
     """Object -> the violated relation the text reports for it (the detection's evidence)."""
     by_caption = {caption_of(o, world.layout): o for o in world.layout.objects}
-    named: dict[str, str] = {}
+    named: dict[str, Triplet] = {}
     for triplet in context.detection.evidence:
         obj = by_caption.get(triplet.subject)
         if obj is not None:
-            named.setdefault(obj, f"violated: {triplet.text()}")
+            named.setdefault(obj, triplet)
     return named
 
 
@@ -184,8 +184,9 @@ def text_estimate(world: World, context: RecoveryContext) -> SceneEstimate:
     lost_all = (LOST_POSITION, LOST_EXTENT, LOST_YAW, LOST_RELATIONS)
     for job in jobs:
         obj = job.obj
-        violated = named.get(obj)
-        dropped = violated is not None and "grasped by" in violated
+        evidence = named.get(obj)
+        violated = None if evidence is None else f"violated: {evidence.text()}"
+        dropped = evidence is not None and evidence.relation == "grasped by"
         if obj in holder:
             pos = tcp_pose(world, holder[obj]).pos_m - np.array([0, 0, job.grasp.tcp_offset_z_m])
             objects[obj], why_not[obj] = _estimated(pos, job.yaw_rad, lost_all), "held"

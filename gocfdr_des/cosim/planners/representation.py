@@ -44,7 +44,8 @@ class RepresentationReplanner:
         feedback: Sequence[str] = (),
         rng: np.random.Generator | None = None,
     ) -> Proposal:
-        """Recovery steps for ``context`` planned on the framework's estimate of ``world``."""
+        """Recovery steps for ``context`` planned on the framework's estimate of ``world``
+        (the robot is checked first: the estimate is built around it)."""
         check_robot(world, context.robot)
         estimate = framework_estimate(self.framework, world, context, self.task)
         return plan_on_estimate(world, context, estimate)

@@ -76,7 +76,7 @@ class _Job:
 
     @property
     def support(self) -> str:
-        return self.placement.support or self.placement.target
+        return self.placement.support_body
 
 
 @dataclass(frozen=True)
@@ -472,6 +472,6 @@ class SymbolicReplanner:
         feedback: Sequence[str] = (),
         rng: np.random.Generator | None = None,
     ) -> Proposal:
-        """Recovery steps for ``context`` in ``world``'s current state."""
-        check_robot(world, context.robot)
+        """Recovery steps for ``context`` in ``world``'s current state (the robot is checked
+        by :func:`plan_on_estimate`)."""
         return plan_on_estimate(world, context, full_state_estimate(world, context.task))

@@ -75,7 +75,7 @@ def nominal_plan(world: World, task: str) -> list[PlanStep]:
         target = (base[0] + job.slot_xy_m[0], base[1] + job.slot_xy_m[1], floor + half)
         if job.relation == "standing on":  # the next item stacks on this one
             stack_top[job.target] = floor + 2 * half
-        support = job.support or job.target
+        support = job.support_body
         steps.append(
             PlanStep(
                 job.robot,

@@ -33,6 +33,11 @@ class Placement:
     support: str | None = None
     relation: Relation = "inside"
 
+    @property
+    def support_body(self) -> str:
+        """The body the item ends up on or in: ``support``, else ``target``."""
+        return self.support or self.target
+
 
 @dataclass(frozen=True)
 class TaskSpec:

@@ -43,7 +43,7 @@ def check_success(world: World, task: str) -> SuccessReport:
         speed = body_speed_m_s(world.model, world.data, world.body_id(job.obj))
         if speed > REST_SPEED_M_S:
             reasons.append(f"{job.obj} moves at {speed:.3f} m/s > {REST_SPEED_M_S} m/s")
-        problem = why_not_related(world, job.obj, job.relation, job.support or job.target)
+        problem = why_not_related(world, job.obj, job.relation, job.support_body)
         if problem:
             reasons.append(problem)
     return SuccessReport(not reasons, tuple(reasons))

@@ -343,6 +343,7 @@ def write_reports(out_dir: str | Path) -> Path:
         if key in thresholds and thresholds[key] is None:
             thresholds[key] = math.inf
     manifest = runs.json(files.MANIFEST_JSON)
+    resolved = runs.json(files.SCENARIO_JSON)  # read once: two sections use it
     curves = runs.table(files.CURVES_CSV)
     budget = runs.table(files.LINK_BUDGET_CSV)
     summary = runs.table(files.SUMMARY_CSV)
@@ -383,7 +384,7 @@ def write_reports(out_dir: str | Path) -> Path:
         _budget_table(budget) + "\n",
         "## Payloads\n",
         _payload_table(breakdown) + "\n",
-        _measured_payloads_note(runs.json(files.SCENARIO_JSON)),
+        _measured_payloads_note(resolved),
         "## Detection latency breakdown\n",
         "Means over every detected fault of every replication.\n" if replicated else "",
         table_md,
@@ -407,7 +408,7 @@ def write_reports(out_dir: str | Path) -> Path:
     if runs.exists(files.ONLINE_CSV):
         online = runs.table(files.ONLINE_CSV)
         windows = runs.table(files.WINDOWS_CSV)
-        level = runs.json(files.SCENARIO_JSON)["online"]["fault_level"]
+        level = resolved["online"]["fault_level"]
         threshold = thresholds.get("B1_hz" if level == "motion" else "B2_hz")
         online_timeline(
             windows,
