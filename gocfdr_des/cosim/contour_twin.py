@@ -153,9 +153,7 @@ def contours_from_frame(
     A body with fewer than :data:`MIN_CONTOUR_POINTS` points or a degenerate top view
     gets no contour.
     """
-    masks = InstanceMasks(
-        frame.instance_ids, frame.nodes, np.ones(len(frame.nodes), dtype=np.float32)
-    )
+    masks = InstanceMasks.of_renderer(frame.instance_ids, frame.nodes)
     clouds = back_project(frame.depth_m, frame.intrinsics, masks, frame.cam_to_world, voxel_m)
     contours: dict[str, Contour] = {}
     for cloud in clouds:

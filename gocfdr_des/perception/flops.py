@@ -150,15 +150,17 @@ def stated_count(
     reads: Iterable[np.ndarray],
     writes: Iterable[np.ndarray],
     method: str,
+    operators: int = 0,
 ) -> StageCount:
     """A NumPy stage: ``flops`` from the stated closed form ``method``, bytes from the
-    arrays it reads and writes."""
+    arrays it reads and writes; ``operators``: the kernels it would launch on an
+    accelerator (0: not stated)."""
     return StageCount(
         stage,
         float(flops),
         float(sum(np.asarray(a).nbytes for a in reads)),
         float(sum(np.asarray(a).nbytes for a in writes)),
-        0,
+        operators,
         method,
     )
 

@@ -23,7 +23,12 @@ import numpy as np
 
 from gocfdr_des.cosim.physics.scenes import HUMAN_BODY, SCENE_NAMES
 from gocfdr_des.perception.backproject import back_project
-from gocfdr_des.perception.contour import contour_error_m, fit_contour, fit_contour_spline
+from gocfdr_des.perception.cli import parse_resolution
+from gocfdr_des.perception.contour import (
+    DEFAULT_OUTLINE_POINTS,
+    contour_error_m,
+    fit_contour_spline,
+)
 from gocfdr_des.perception.edge_points import select_edge_points
 from gocfdr_des.perception.representations import frame_representation_bytes
 from gocfdr_des.perception.types import InstanceMasks
@@ -64,9 +69,7 @@ def evaluate(
             camera = RgbdCamera(world, config, nodes)
             frame, _ = camera.capture(stream(seed, "perception", "geometry_eval", task))
             camera.close()
-            masks = InstanceMasks(
-                frame.instance_ids, frame.nodes, np.ones(len(nodes), dtype=np.float32)
-            )
+            masks = InstanceMasks.of_renderer(frame.instance_ids, frame.nodes)
             start = time.perf_counter()
             clouds = back_project(
                 frame.depth_m, frame.intrinsics, masks, frame.cam_to_world, voxel_m, frame.rgb
@@ -80,8 +83,8 @@ def evaluate(
                 frame, clouds, edges, splines, [tuple(t) for t in graph.triplets]
             )
             payloads.append({"task": task, "seed": seed, **sizes.as_dict()})
-            for cloud, edge in zip(objects, edges, strict=True):
-                contour = fit_contour(edge)
+            for cloud, spline in zip(objects, splines, strict=True):
+                contour = spline.contour(DEFAULT_OUTLINE_POINTS)  # fit_contour, fitted once
                 outline, _, _ = body_outline(world, world.body_id(cloud.label))
                 error = contour_error_m(contour, outline)
                 errors.append(
@@ -97,7 +100,7 @@ def main(argv: Sequence[str] | None = None) -> None:
     parser.add_argument("--seeds", type=int, default=3)
     parser.add_argument("--resolution", default="640x480", help="WxH")
     args = parser.parse_args(argv)
-    width, height = (int(v) for v in args.resolution.lower().split("x"))
+    width, height = parse_resolution(args.resolution)
     errors, times_s, payloads = evaluate(range(args.seeds), width, height)
     print("task,seed,object,points,contour_error_mean_mm,contour_error_max_mm")
     for e in errors:

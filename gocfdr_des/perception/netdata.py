@@ -240,11 +240,7 @@ def relation_matrix(labels: Sequence[str], relations: Sequence[Sequence[str]]) -
 
 def true_masks(frame: Frame) -> InstanceMasks:
     """The renderer's instance masks of ``frame`` as :class:`InstanceMasks`."""
-    return InstanceMasks(
-        ids=frame.instance_ids,
-        labels=tuple(frame.nodes),
-        scores=np.ones(len(frame.nodes), dtype=np.float32),
-    )
+    return InstanceMasks.of_renderer(frame.instance_ids, frame.nodes)
 
 
 def graph_example(

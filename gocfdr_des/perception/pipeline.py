@@ -165,8 +165,8 @@ class GocPipeline:
             [frame.depth_m, masks.ids, frame.rgb],
             [a for c in clouds for a in (c.points_m, c.colors)],
             f"{BACKPROJECT_FLOPS_PER_PIXEL} per masked pixel with depth ({pixels} pixels)",
+            operators=BACKPROJECT_OPERATORS,
         )
-        back = _with_operators(back, BACKPROJECT_OPERATORS)
         sg, prediction = count_torch("sg_extraction", lambda: self._scene_graph(clouds))
         edge_clouds, splines = self._edge_points(clouds, prediction)
         operations = 0.0
@@ -183,17 +183,6 @@ class GocPipeline:
             [c.points_m for c in edge_clouds]
             + [a for s in splines for a in (s.knots, s.control_xy_m)],
             f"per object N + N log2 N (top-k, hull) + {SPLINE_FLOPS_PER_SAMPLE} per spline knot",
+            operators=EDGE_OPERATORS_PER_OBJECT * len(clouds),
         )
-        edge = _with_operators(edge, EDGE_OPERATORS_PER_OBJECT * len(clouds))
         return {s.stage: s for s in (seg, back, sg, edge)}
-
-
-def _with_operators(count: StageCount, operators: int) -> StageCount:
-    return StageCount(
-        count.stage,
-        count.flops,
-        count.bytes_read,
-        count.bytes_written,
-        operators,
-        count.method,
-    )

@@ -19,10 +19,11 @@ from typing import Any
 import numpy as np
 import torch
 from torch.nn import functional as F
-from torch.utils.flop_counter import FlopCounterMode
+from tqdm import tqdm
 
 from gocfdr_des.perception.backproject import back_project
 from gocfdr_des.perception.evaluate import VOXEL_M, evaluate, evaluate_frames
+from gocfdr_des.perception.flops import count_torch
 from gocfdr_des.perception.frame_io import write_json, write_npz
 from gocfdr_des.perception.netdata import Frame, load_frame, read_manifest, split_ids
 from gocfdr_des.perception.segnet import SegNet, frame_tensor
@@ -97,7 +98,7 @@ def export_heldout(data: Path, ids: list[str], out: Path, width_px: int, height_
         "counts": {"frames": len(ids)},
         "note": "test frames of the training dataset, downsampled to the SegNet resolution",
     }
-    (out / "manifest.json").write_text(json.dumps(manifest, indent=1) + "\n")
+    write_json(out / "manifest.json", manifest)
     return out
 
 
@@ -114,18 +115,22 @@ def count_flops(segnet: SegNet, sgnet: SceneGraphNet, frames: list[Frame]) -> di
         np.zeros((cfg.height_px, cfg.width_px), np.float32),
         cfg,
     )
-    with torch.no_grad(), FlopCounterMode(display=False) as counter:
-        segnet.net(x)
-    seg = int(counter.get_total_flops())
+    with torch.no_grad():
+        seg = int(count_torch("segmentation", lambda: segnet.net(x))[0].flops)
     sg, nodes, points = [], [], []
-    for frame in frames:
+    for frame in tqdm(frames, desc="flops", unit="frame"):
         masks = segnet.segment(frame.rgb, frame.depth_m)
         clouds = back_project(
             frame.depth_m, frame.intrinsics, masks, frame.cam_to_world, VOXEL_M, rgb=frame.rgb
         )
-        with torch.no_grad(), FlopCounterMode(display=False) as counter:
-            sgnet.predict(clouds)
-        sg.append(int(counter.get_total_flops()))
+        with torch.no_grad():
+            sg.append(
+                int(
+                    count_torch("sg_extraction", lambda clouds=clouds: sgnet.predict(clouds))[
+                        0
+                    ].flops
+                )
+            )
         nodes.append(len(clouds))
         points.append(sum(len(c.points_m) for c in clouds))
     return {
@@ -164,10 +169,10 @@ def publish(
     )
     held_frames = [load_frame(held, i) for i in ids]
     expected = evaluate_frames(held_frames, segnet, sgnet, geometric=False)
-    (held / "expected.json").write_text(json.dumps(expected, indent=1) + "\n")
+    write_json(held / "expected.json", expected)
     test_ids = split_ids(data, "test")[:flops_frames]
     flops = count_flops(segnet, sgnet, [load_frame(data, i) for i in test_ids])
-    (out / "flops.json").write_text(json.dumps(flops, indent=1) + "\n")
+    write_json(out / "flops.json", flops)
     manifest = read_manifest(data)
     card = model_card(summary, accuracy, expected, flops, manifest, out)
     (out / "MODEL_CARD.md").write_text(card)

@@ -10,6 +10,7 @@ dtypes of its arrays on construction and raises ``ValueError`` naming the field.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -180,6 +181,11 @@ class InstanceMasks:
                     f"InstanceMasks.ids must lie in [0, {len(self.labels)}] (len(labels)), "
                     f"got [{lo}, {hi}]"
                 )
+
+    @classmethod
+    def of_renderer(cls, instance_ids: np.ndarray, nodes: Sequence[str]) -> InstanceMasks:
+        """The renderer's true instance masks (score 1 for every node)."""
+        return cls(instance_ids, tuple(nodes), np.ones(len(nodes), dtype=np.float32))
 
 
 @dataclass(frozen=True)
