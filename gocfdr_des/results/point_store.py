@@ -197,7 +197,11 @@ class PointStore:
                 f"{path}: written by a run of another configuration "
                 f"({identity.get('config_hash')!r}, this run {self.config_hash!r})"
             )
-        frame = table.to_pandas()
+        try:
+            frame = table.to_pandas()
+        except (ValueError, KeyError, TypeError, pa.ArrowException) as exc:
+            # e.g. the pandas metadata in the footer no longer decodes
+            raise BadPointFile(f"{path}: rows cannot be read back ({exc})") from None
         if frame_checksum(frame) != identity.get("sha256"):
             raise BadPointFile(f"{path}: checksum mismatch (the file was changed or damaged)")
         return frame

@@ -84,7 +84,7 @@ def test_foreign_folder_refused_unless_force_and_user_files_never_deleted(tmp_pa
     assert main(_run(out, "--force")) == 0
     assert (out / "points" / "mydata.parquet").read_bytes() == b"my data"
     manifest = json.loads((out / "manifest.json").read_text())
-    assert "points/point-00000.parquet" in manifest["files"]
+    assert "points/point-00000-edge.parquet" in manifest["files"]
     assert "points/mydata.parquet" not in manifest["files"]
     # a run of another configuration is refused too; --force replaces only its own points
     assert main([*_run(out), "--set", "seed=7"]) == 2
@@ -117,7 +117,7 @@ def test_outputs_follow_the_umask(tmp_path) -> None:
         assert main(_run(out)) == 0
     finally:
         os.umask(old)
-    for name in ("summary.csv", "manifest.json", "report.md", "points/point-00000.parquet"):
+    for name in ("summary.csv", "manifest.json", "report.md", "points/point-00000-edge.parquet"):
         assert stat.S_IMODE((out / name).stat().st_mode) == 0o644, name
 
 
@@ -151,9 +151,9 @@ def _damage(path: Path, how: str, other: Path) -> None:
         path.write_bytes(path.read_bytes()[: path.stat().st_size // 2])
     elif how == "empty":
         path.write_bytes(b"")
-    elif how == "damaged":
+    elif how == "damaged":  # the column data (the footer has bytes no reader uses)
         data = bytearray(path.read_bytes())
-        data[len(data) // 3] ^= 0xFF
+        data[len(data) // 10] ^= 0xFF
         path.write_bytes(bytes(data))
     elif how == "foreign":
         path.write_bytes(other.read_bytes())
@@ -165,11 +165,11 @@ def test_bad_point_file_is_recomputed_with_a_warning(how, tmp_path, capsys) -> N
     assert main(_run(out)) == 0
     summary = (out / "summary.csv").read_text()
     points = out / "points"
-    _damage(points / "point-00001.parquet", how, points / "point-00000.parquet")
+    _damage(points / "point-00001-edge.parquet", how, points / "point-00000-edge.parquet")
     capsys.readouterr()
     assert main(_run(out, "--resume")) == 0
     err = _err(capsys)
-    assert "warning" in err and "point-00001" in err and "recomputing" in err
+    assert "warning" in err and "point-00001-edge" in err and "recomputing" in err
     assert (out / "summary.csv").read_text() == summary
 
 

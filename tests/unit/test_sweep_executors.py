@@ -16,7 +16,7 @@ from pandas.testing import assert_frame_equal
 from sweep_fixtures import log_lines, make_frame, make_tasks, slow_first
 
 from gocfdr_des.errors import ScenarioError
-from gocfdr_des.results.point_store import PointStore, validate_key
+from gocfdr_des.results.point_store import BadPointFile, PointStore, validate_key
 from gocfdr_des.studies.executors import Task, default_workers, run_tasks
 
 TESTS_DIR = Path(sweep_fixtures.__file__).resolve().parent
@@ -106,6 +106,18 @@ def test_bad_keys_are_rejected(tmp_path: Path, key: str) -> None:
     with pytest.raises(ScenarioError, match="point key"):
         PointStore(tmp_path).write(key, pd.DataFrame({"x": [1]}))
     assert not (tmp_path / "points").exists() or not any((tmp_path / "points").iterdir())
+
+
+def test_undecodable_pandas_metadata_is_a_bad_point_file(tmp_path: Path) -> None:
+    """A flipped byte in the footer's pandas metadata (which pyarrow decodes only when it
+    converts the rows) is a bad point file, not an escaping UnicodeDecodeError."""
+    store = PointStore(tmp_path)
+    path = store.write("p", pd.DataFrame({"x": [1.0, 2.0]}))
+    table = pq.read_table(path)
+    metadata = {**table.schema.metadata, b"pandas": b"\xff\xfe not utf-8"}
+    pq.write_table(table.replace_schema_metadata(metadata), path)
+    with pytest.raises(BadPointFile, match="rows cannot be read back"):
+        store.read("p")
 
 
 def test_manifest_and_check_compatible(tmp_path: Path) -> None:
