@@ -60,6 +60,7 @@ __all__ = [
     "precision_reached",
     "quantile_ci",
     "quantile_key",
+    "student_t_quantile",
     "summarize",
     "wilson_interval",
 ]
@@ -123,11 +124,22 @@ def _as_values(values: ArrayLike, *, allow_empty: bool = False) -> np.ndarray:
     return x
 
 
+@functools.cache
+def student_t_quantile(probability: float, dof: int) -> float:
+    """Student t quantile ``t_{probability, dof}`` (scipy's), kept per argument pair: a
+    results table asks for the same few in every group."""
+    return float(stats.t.ppf(probability, dof))
+
+
+@functools.cache
+def _normal_quantile(probability: float) -> float:
+    return float(stats.norm.ppf(probability))
+
+
 def _t_half_width(std: float, n: int, confidence: float) -> float:
     if n < 2:
         return math.inf
-    t_quantile = float(stats.t.ppf(0.5 * (1.0 + confidence), n - 1))
-    return t_quantile * std / math.sqrt(n)
+    return student_t_quantile(0.5 * (1.0 + confidence), n - 1) * std / math.sqrt(n)
 
 
 def mean_ci(values: ArrayLike, confidence: float = 0.95) -> MeanCI:
@@ -175,10 +187,18 @@ def quantile_ci(values: ArrayLike, q: float, confidence: float = 0.95) -> Quanti
     docstring). ``q`` must be strictly between 0 and 1.
     """
     c = _check_confidence(confidence)
+    return _quantile_ci_of_sorted(np.sort(_as_values(values)), _check_quantile(q), c)
+
+
+def _check_quantile(q: float) -> float:
     qf = float(q)
     if not 0.0 < qf < 1.0:
         raise ValueError(f"q={q!r} must be strictly between 0 and 1")
-    x = np.sort(_as_values(values))
+    return qf
+
+
+def _quantile_ci_of_sorted(x: np.ndarray, qf: float, c: float) -> QuantileCI:
+    """:func:`quantile_ci` of checked, ascending ``x``."""
     estimate = float(np.quantile(x, qf, method="linear"))
     low_rank, high_rank = _order_statistic_ranks(int(x.size), qf, c)
     low = float(x[low_rank - 1]) if low_rank is not None else math.nan
@@ -205,7 +225,7 @@ def wilson_interval(successes: int, trials: int, confidence: float = 0.95) -> Pr
         raise ValueError(f"trials={n!r} must be >= 1")
     if not 0 <= k <= n:
         raise ValueError(f"successes={k!r} must be between 0 and trials={n!r}")
-    z = float(stats.norm.ppf(0.5 * (1.0 + c)))
+    z = _normal_quantile(0.5 * (1.0 + c))
     p = k / n
     z2_n = z * z / n
     denom = 1.0 + z2_n
@@ -254,8 +274,9 @@ def summarize(
         "mean_ci_low": m.low,
         "mean_ci_high": m.high,
     }
+    ordered = np.sort(x)
     for name, q in zip(names, quantiles, strict=True):
-        qc = quantile_ci(x, q, c)
+        qc = _quantile_ci_of_sorted(ordered, _check_quantile(q), c)
         out[name] = qc.estimate
         out[f"{name}_ci_low"] = qc.low
         out[f"{name}_ci_high"] = qc.high

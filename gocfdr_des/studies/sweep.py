@@ -27,6 +27,8 @@ class PointPayload:
     index: int
     spec: ScenarioSpec
     record_trace: bool = True
+    schemes: tuple[str, ...] | None = None
+    """The latency kind's schemes to run at this point (``None``: all of ``spec.schemes``)."""
 
 
 def points_table(scenario: Scenario) -> pd.DataFrame:

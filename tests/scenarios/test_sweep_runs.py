@@ -50,8 +50,8 @@ def test_dask_local_cluster_agrees(tmp_path) -> None:
 def test_resume_recomputes_only_missing_points(tmp_path) -> None:
     out = tmp_path / "run"
     first = run(load_scenario(FADING, SMALL), out, progress=False, executor="serial")
-    lost = out / "points" / "point-00001.parquet"
-    kept = out / "points" / "point-00000.parquet"
+    lost = out / "points" / "point-00001-edge.parquet"
+    kept = out / "points" / "point-00000-edge.parquet"
     stamp = kept.stat().st_mtime_ns
     lost.unlink()
     again = run(load_scenario(FADING, SMALL), out, progress=False, executor="serial", resume=True)

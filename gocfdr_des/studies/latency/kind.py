@@ -52,18 +52,36 @@ def matches(spec: ScenarioSpec) -> bool:
 
 
 def tasks(scenario: Scenario, out_dir: Path | None) -> list[Task]:
-    """One task per point, longest first by the analytic latency of all its schemes.
+    """One task per point and scheme (keyed ``point-NNNNN-<scheme>``, indexed in point and
+    scheme order, so the rows come back as the whole point's would), costliest first.
 
-    A cost proxy: the pool then ends with short points and its workers finish together.
+    Small tasks let the pool's workers finish together; the order is a cost proxy,
+    :func:`_events_per_s`. An online scenario runs its policies as one task per point.
     """
     trace = scenario.spec.report.trace
-    found = sweep.point_tasks(scenario, lambda p: PointPayload(p.index, p.spec, trace))
-    cost = {
-        p.index: sum(detection_latency_s(p.spec, scheme) for scheme in p.spec.schemes)
-        for p in scenario.points
-    }
-    found.sort(key=lambda task: -cost[task.index])
-    return found
+    if scenario.spec.online is not None:
+        return sweep.point_tasks(scenario, lambda p: PointPayload(p.index, p.spec, trace))
+    found: list[Task] = []
+    cost: list[float] = []
+    for point in scenario.points:
+        model = DetectionModel(point.spec)
+        for scheme in point.spec.schemes:
+            payload = PointPayload(point.index, point.spec, trace, (scheme,))
+            found.append(Task(len(found), f"point-{point.index:05d}-{scheme}", payload))
+            cost.append(_events_per_s(model, point.spec, scheme))
+    return sorted(found, key=lambda task: -cost[task.index])
+
+
+def _events_per_s(model: DetectionModel, spec: ScenarioSpec, scheme: str) -> float:
+    """Pipeline steps a UE runs per simulated second under ``scheme``: the steps every frame
+    takes, at the rate frames get through (the camera's, or ``max_in_flight`` frames per
+    analytic detection latency, whichever is lower). Dropped captures cost next to nothing."""
+    steps = sum(c.step.when == "always" for c in model.costed_steps(scheme))
+    latency_s = detection_latency_s(spec, scheme)
+    frames_per_s = spec.camera.fps_hz
+    if latency_s > 0:
+        frames_per_s = min(frames_per_s, spec.simulation.max_in_flight / latency_s)
+    return spec.cell.ues * steps * frames_per_s
 
 
 def _link_budget(scenario: Scenario, points: pd.DataFrame) -> pd.DataFrame:

@@ -182,14 +182,18 @@ def _online_rows(payload: PointPayload) -> list[dict]:
 
 
 def simulate_point(payload: PointPayload) -> pd.DataFrame:
-    """Run all schemes and replications of one sweep point."""
+    """Run every replication of the payload's schemes (all of the point's by default).
+
+    Schemes share no state and draw from the same named streams whatever else runs, so a
+    point split into one task per scheme gives the rows of the whole point, scheme by scheme.
+    """
     spec = payload.spec
     if spec.online is not None:
         return pd.DataFrame(_online_rows(payload))
     model = DetectionModel(spec)
     rows: list[dict] = []
     reps_cfg = spec.replications
-    for scheme in spec.schemes:
+    for scheme in payload.schemes or spec.schemes:
         analytic_s = {c.step.stage: c.duration_s for c in model.costed_steps(scheme)}
         rep_means: list[float] = []
         replication = 0

@@ -9,14 +9,13 @@ faults of one replication as independent).
 
 from __future__ import annotations
 
-import functools
 import math
 from typing import Any
 
 import numpy as np
 import pandas as pd
 
-from gocfdr_des.results.statistics import summarize
+from gocfdr_des.results.statistics import student_t_quantile, summarize
 
 END_TO_END = "end_to_end"
 KEY_COLUMNS = ["point", "scheme", "stage"]
@@ -107,17 +106,8 @@ def pooled_mean_ci_of(
         return mean, math.nan, math.nan
     residuals = sums - mean * counts
     variance = residuals.var(ddof=1) / (reps * counts.mean() ** 2)
-    half = float(_student_t(0.5 + confidence / 2, reps - 1) * math.sqrt(variance))
+    half = float(student_t_quantile(0.5 + confidence / 2, reps - 1) * math.sqrt(variance))
     return mean, mean - half, mean + half
-
-
-@functools.cache
-def _student_t(probability: float, dof: int) -> float:
-    """Student t quantile (scipy's), kept per (probability, degrees of freedom): a summary
-    table asks for the same one in every group."""
-    from scipy import stats
-
-    return float(stats.t.ppf(probability, dof))
 
 
 def _replication_sums(faults: pd.DataFrame) -> dict[tuple, tuple[np.ndarray, np.ndarray]]:
@@ -237,12 +227,10 @@ def des_thresholds(
     ends = faults[faults["stage"] == END_TO_END]
     points = sorted(bandwidth_of_point, key=bandwidth_of_point.get)
     bandwidths = np.array([bandwidth_of_point[p] for p in points])
-    reps_at = {
-        scheme: set.intersection(
-            *[set(frame.loc[frame["point"] == p, "replication"]) for p in points]
-        )
-        for scheme, frame in ends.groupby("scheme")
-    }
+    reps_at = {}  # per scheme: the replications with a detected fault at every point
+    for scheme, frame in ends.groupby("scheme"):
+        at_points = frame.drop_duplicates(["point", "replication"]).groupby("replication").size()
+        reps_at[scheme] = set(at_points.index[at_points.to_numpy() == len(points)].tolist())
     one_per_rep = bool((ends.groupby(["scheme", "point", "replication"]).size() == 1).all())
     cube: dict[tuple[str, int], dict[int, np.ndarray]] = {}
     if not one_per_rep:  # only then read per group (a Python loop over every replication)
@@ -269,6 +257,15 @@ def des_thresholds(
             out.append(values.mean() if statistic == "mean" else np.quantile(values, 0.95))
         return np.asarray(out)
 
+    def curves(scheme: str, chosen: np.ndarray) -> np.ndarray:
+        """One curve per row of ``chosen`` (resample x point); a resample's curve equals
+        ``curve(scheme, row)`` to the bit (the same reductions along the same axis)."""
+        if not one_per_rep:
+            return np.stack([curve(scheme, row) for row in chosen])
+        sub = matrices[scheme][:, np.searchsorted(all_reps, chosen)]  # point x resample x rep
+        values = sub.mean(axis=2) if statistic == "mean" else np.quantile(sub, 0.95, axis=2)
+        return values.T
+
     result: dict[str, Any] = {"statistic": statistic}
     for name, local in (("B1", "local_motion"), ("B2", "local_task")):
         # the replications both schemes ran at every point: pairs stay paired
@@ -281,10 +278,11 @@ def des_thresholds(
             continue
         estimate = _crossing_log(bandwidths, curve(local, reps), curve("edge", reps))
         boots = []
-        if len(reps) >= 2 and math.isfinite(estimate):
-            for _ in range(bootstrap):
-                chosen = rng.choice(reps, size=len(reps), replace=True)
-                boots.append(_crossing_log(bandwidths, curve(local, chosen), curve("edge", chosen)))
+        if len(reps) >= 2 and math.isfinite(estimate) and bootstrap > 0:
+            # every resample in one draw: the same replications as one draw per resample
+            chosen = rng.choice(reps, size=(bootstrap, len(reps)), replace=True)
+            pairs = zip(curves(local, chosen), curves("edge", chosen), strict=True)
+            boots = [_crossing_log(bandwidths, local_ms, edge_ms) for local_ms, edge_ms in pairs]
         finite = np.asarray([b for b in boots if math.isfinite(b)])
         alpha = (1 - confidence) / 2
         result[f"{name}_hz"] = estimate
