@@ -154,15 +154,19 @@ class UEPipeline:
             index += 1
 
     def run_camera(self, stop_s: float) -> Generator[simpy.Event, object, None]:
-        if self.camera.trigger == "fault" or self.observe is not None:
+        if self.camera.trigger == "fault":
             yield from self._run_camera_general(stop_s)
             return
-        # the common case, a periodic camera without physics: the loop of _captures and
-        # _run_camera_general inlined; under the skip policy without records, a capture the
-        # pipeline drops gets no event at all (_run_camera_skip)
+        # under the skip policy without records, a capture the pipeline drops gets no event
+        # at all (_run_camera_skip), with or without physics to observe
         if self.admission.frame_policy == "skip" and not self.record_frames:
             yield from self._run_camera_skip(stop_s)
             return
+        if self.observe is not None:
+            yield from self._run_camera_general(stop_s)
+            return
+        # the common case, a periodic camera without physics: the loop of _captures and
+        # _run_camera_general inlined
         env = self.env
         camera = self.camera
         first_s, period_s, jitter_s = camera.first_capture_s, camera.period_s, camera.jitter_s
@@ -252,7 +256,9 @@ class UEPipeline:
         frame to finish instead of waking at each capture, and :meth:`_settle` counts the
         captures it slept through: the same captures, drops, frames and pending faults as
         one event per capture (the capture times and the jitter draws do not depend on
-        which captures get an event).
+        which captures get an event). With physics to observe (the co-simulation), an
+        admitted capture is observed as in :meth:`_run_camera_general`; a dropped one never
+        was.
 
         Only the order of simultaneous events can differ from one event per capture, and
         only at exact ties: a capture at the very instant its UE's frame finishes is
@@ -279,13 +285,16 @@ class UEPipeline:
                     self._free = None
                     continue
                 yield env.timeout(capture_s - env.now)
+            admitted = self.in_flight < max_in_flight
+            shown = self.observe(env.now) if admitted and self.observe is not None else None
             while future and future[0].time_s <= capture_s:
                 self.pending.append(future.popleft())
             self._captured += 1
-            if self.in_flight >= max_in_flight:
+            if not admitted:
                 self._dropped += 1
             else:
-                self._start(Frame(self.ue, self._next_index, env.now, list(self.pending)))
+                faults = list(self.pending) if shown is None else self._shown_with(shown)
+                self._start(Frame(self.ue, self._next_index, env.now, faults))
             self._next_index += 1
             self._next_s = self._capture_s(self._next_index)
 
@@ -304,14 +313,18 @@ class UEPipeline:
             while self._future and self._future[0].time_s <= capture_s:
                 self.pending.append(self._future.popleft())
             if shown is not None:
-                # a triggered frame shows its fault and any earlier one whose own frame was
-                # dropped, so a busy pipeline delays detection instead of losing faults
-                shown = [f for f in self.pending if f.claimed_by is None and f not in shown] + shown
+                shown = self._shown_with(shown)
             frame = Frame(self.ue, index, env.now, list(self.pending) if shown is None else shown)
             self._captured += 1
             if self.record_frames:
                 self.frames.append(frame)
             self._admit(frame)
+
+    def _shown_with(self, shown: list[Fault]) -> list[Fault]:
+        """What a triggered or observed frame shows: ``shown``, after any earlier pending
+        fault whose own frame was dropped, so a busy pipeline delays detection instead of
+        losing faults."""
+        return [f for f in self.pending if f.claimed_by is None and f not in shown] + shown
 
     # -- admission ----------------------------------------------------------------------
     def _admit(self, frame: Frame) -> None:

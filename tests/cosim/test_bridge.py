@@ -101,6 +101,34 @@ def test_same_seed_gives_the_same_episode() -> None:
     assert a.timeline.fdr_s == b.timeline.fdr_s and a.success == b.success
 
 
+@pytest.mark.parametrize(
+    ("path", "framework", "task"),
+    [(TASK, "goc", "grocery_packing"), (MOTION, "textual_constraint", "workpiece_sorting")],
+)
+def test_the_skip_camera_observes_what_one_event_per_capture_observes(
+    monkeypatch: pytest.MonkeyPatch, path, framework: str, task: str
+) -> None:
+    """The co-simulation's camera takes no event for a capture the busy pipeline drops
+    (``UEPipeline._run_camera_skip``); one event per capture must give the same episode."""
+    from gocfdr_des.sim.ue import UEPipeline
+
+    spec = _point(path, framework, task)
+    skipping = _episode(spec)
+    a = skipping.run()
+    assert skipping.pipeline.captures_without_event > 0  # the pipeline was busy
+    monkeypatch.setattr(UEPipeline, "_run_camera_skip", UEPipeline._run_camera_general)
+    every = _episode(spec)
+    b = every.run()
+    assert every.pipeline.captures_without_event == 0
+    np.testing.assert_array_equal(skipping.world.data.qpos, every.world.data.qpos)
+    assert (a.timeline, a.success) == (b.timeline, b.success)
+    assert (skipping.pipeline.captured, skipping.pipeline.dropped) == (
+        every.pipeline.captured,
+        every.pipeline.dropped,
+    )
+    assert skipping.pipeline.processed == every.pipeline.processed
+
+
 def test_the_timestep_contract_is_checked_with_both_values_named() -> None:
     spec = _point(TASK, "goc", "workpiece_sorting", "cosim.control_period=15 ms")
     with pytest.raises(ScenarioError, match=r"cosim\.control_period.*0\.015.*0\.002"):
