@@ -295,7 +295,9 @@ class CosimEpisode:
         if count == 0:
             return
         pairs = data.contact.geom[:count]
-        if not self._is_human[pairs].any():  # the usual case: the human touches nothing
+        # the usual case: the human touches nothing (take and count_nonzero: a third of the
+        # cost of fancy indexing and .any() for a dozen contacts)
+        if not np.count_nonzero(self._is_human.take(pairs)):
             return
         hit = self._robot_human_pair[pairs[:, 0], pairs[:, 1]]
         if hit.any():
