@@ -279,6 +279,13 @@ LONG = [
 ]
 
 
+def _default_sigint() -> None:
+    """In the child: SIGINT's default disposition. A shell that starts a job in the
+    background (``make test &``) ignores SIGINT in it, every process below inherits that,
+    and a Python started with SIGINT ignored never raises KeyboardInterrupt."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def _start(out: Path, *extra: str) -> subprocess.Popen:
     argv = [sys.executable, "-m", "gocfdr_des", "run", str(FADING), "--out", str(out)]
     env = {**os.environ, "PYTHONPATH": str(REPO)}
@@ -289,6 +296,7 @@ def _start(out: Path, *extra: str) -> subprocess.Popen:
         stderr=subprocess.PIPE,
         text=True,
         start_new_session=True,
+        preexec_fn=_default_sigint,
     )
 
 
