@@ -124,13 +124,8 @@ def count_flops(segnet: SegNet, sgnet: SceneGraphNet, frames: list[Frame]) -> di
             frame.depth_m, frame.intrinsics, masks, frame.cam_to_world, VOXEL_M, rgb=frame.rgb
         )
         with torch.no_grad():
-            sg.append(
-                int(
-                    count_torch("sg_extraction", lambda clouds=clouds: sgnet.predict(clouds))[
-                        0
-                    ].flops
-                )
-            )
+            count, _ = count_torch("sg_extraction", lambda clouds=clouds: sgnet.predict(clouds))
+        sg.append(int(count.flops))
         nodes.append(len(clouds))
         points.append(sum(len(c.points_m) for c in clouds))
     return {

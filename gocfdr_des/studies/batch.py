@@ -20,19 +20,14 @@ from __future__ import annotations
 
 import contextlib
 from collections.abc import Iterator, Sequence
-from concurrent.futures import as_completed
+from dataclasses import dataclass
 from pathlib import Path
 
 from tqdm import tqdm
 
 from gocfdr_des.errors import ScenarioError
 from gocfdr_des.scenario.loader import Scenario, load_scenario
-from gocfdr_des.studies.executors import (
-    default_workers,
-    local_pool,
-    main_script_hidden,
-    terminate_workers,
-)
+from gocfdr_des.studies.executors import Task, check_workers, completed, default_workers
 from gocfdr_des.studies.registry import STUDY_KINDS, kind_of
 
 #: how much one replication of one point costs, relative to the latency kind (measured
@@ -74,12 +69,7 @@ def run_batch(
     co-simulation pools' size (default: one per core; 1 runs everything in turn)."""
     from gocfdr_des.studies.run import run
 
-    if workers is not None and (
-        isinstance(workers, bool) or not isinstance(workers, int) or workers < 1
-    ):
-        raise ScenarioError(
-            f"workers must be a positive integer, got {workers!r}", path="--workers"
-        )
+    check_workers(workers, path="--workers")
     scenarios = planned_order([load_scenario(p) for p in paths])
     root = Path(out_root)
     total = sum(units_of(s) for s in scenarios)
@@ -128,45 +118,42 @@ def _naming(scenario: Scenario) -> Iterator[None]:
         raise named from error
 
 
-def run_one_serial(scenario: Scenario, out_dir: str, force: bool) -> str:
+@dataclass(frozen=True)
+class _QuickRun:
+    """One scenario of the side-by-side part: where it writes, and ``--force``."""
+
+    scenario: Scenario
+    out_dir: str
+    force: bool
+
+
+def run_one_serial(job: _QuickRun) -> str:
     """One loaded scenario on the serial executor, without progress bars (a batch worker)."""
     from gocfdr_des.studies.run import run
 
-    with _naming(scenario):
-        run(scenario, out_dir, progress=False, force=force, executor="serial")
-    return out_dir
+    with _naming(job.scenario):
+        run(job.scenario, job.out_dir, progress=False, force=job.force, executor="serial")
+    return job.out_dir
 
 
 def _run_side_by_side(
     scenarios: Sequence[Scenario], root: Path, force: bool, bar: tqdm, workers: int
 ) -> None:
     """Run ``scenarios`` on ``workers`` processes, one scenario per process at a time: the
-    largest first, the rest cheapest first (their planned order)."""
+    largest first, the rest cheapest first (their planned order). A failed scenario stops
+    the batch with its error."""
     if not scenarios:
         return
     largest = max(scenarios, key=units_of)
     order = [largest, *(s for s in scenarios if s is not largest)]
-    if workers == 1 or len(order) == 1:
-        for scenario in order:
-            run_one_serial(scenario, str(_out_dir(root, scenario)), force)
-            bar.set_postfix_str(_label(scenario))
-            bar.update(units_of(scenario))
-        return
-    pool = local_pool(min(workers, len(order)))
-    try:
-        with main_script_hidden():
-            futures = {
-                pool.submit(run_one_serial, s, str(_out_dir(root, s)), force): s for s in order
-            }
-        for future in as_completed(futures):
-            future.result()  # a failed scenario stops the batch with its error
-            bar.set_postfix_str(_label(futures[future]))
-            bar.update(units_of(futures[future]))
-    except BaseException:
-        terminate_workers(pool)
-        raise
-    finally:
-        pool.shutdown(wait=True, cancel_futures=True)
+    jobs = [
+        Task(i, f"scenario-{i}", _QuickRun(s, str(_out_dir(root, s)), force))
+        for i, s in enumerate(order)
+    ]
+    executor = "serial" if workers == 1 or len(order) == 1 else "processes"
+    for position, _ in completed(jobs, run_one_serial, executor=executor, workers=workers):
+        bar.set_postfix_str(_label(order[position]))
+        bar.update(units_of(order[position]))
 
 
 def write_group_claims(scenarios: Sequence[Scenario], root: Path) -> list[Path]:

@@ -64,6 +64,15 @@ def _check_executor(executor: str) -> None:
     )
 
 
+def check_workers(workers: int | None, path: str = "workers") -> None:
+    """Refuse a worker count that is not ``None`` or a positive integer (``path``: the
+    option that gave it)."""
+    if workers is not None and (
+        not isinstance(workers, int) or isinstance(workers, bool) or workers < 1
+    ):
+        raise ScenarioError(f"workers must be a positive integer, got {workers!r}", path=path)
+
+
 def _check_options(
     executor: str,
     workers: int | None,
@@ -73,10 +82,7 @@ def _check_options(
     store: PointStore | None,
 ) -> None:
     _check_executor(executor)
-    if workers is not None and (
-        not isinstance(workers, int) or isinstance(workers, bool) or workers < 1
-    ):
-        raise ScenarioError(f"workers must be a positive integer, got {workers!r}", path="workers")
+    check_workers(workers)
     if executor != "dask" and (dask_address is not None or dask_client is not None):
         raise ScenarioError(
             f"a Dask scheduler address or client is only used with executor 'dask', "
@@ -360,6 +366,17 @@ def run_tasks(
                     results[position] = frame
                     bar.update(1)
     return [results[position] for position in range(len(task_list))]
+
+
+def completed(
+    tasks: Sequence[Task], fn: Callable[[Any], Any], *, executor: str, workers: int | None = None
+) -> Iterator[tuple[int, Any]]:
+    """``(position, fn(task.payload))`` for each of ``tasks``, in the order they finish, on
+    the ``serial`` executor or a local pool of ``processes`` (:func:`local_pool`, stopped at
+    once on an error or interrupt). No store, no progress bar: :func:`run_tasks` adds those."""
+    if executor not in ("serial", "processes"):
+        raise ValueError(f"executor must be 'serial' or 'processes', got {executor!r}")
+    return _completed(list(enumerate(tasks)), fn, executor, workers, None, None)
 
 
 def _completed(

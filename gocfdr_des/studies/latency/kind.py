@@ -8,7 +8,7 @@ from typing import Any
 
 import pandas as pd
 
-from gocfdr_des.offloading.latency import detection_latency_s
+from gocfdr_des.offloading.latency import model_latency_s
 from gocfdr_des.offloading.scheme_costs import DetectionModel
 from gocfdr_des.results import files
 from gocfdr_des.results.store import RunStore
@@ -77,7 +77,7 @@ def _events_per_s(model: DetectionModel, spec: ScenarioSpec, scheme: str) -> flo
     takes, at the rate frames get through (the camera's, or ``max_in_flight`` frames per
     analytic detection latency, whichever is lower). Dropped captures cost next to nothing."""
     steps = sum(c.step.when == "always" for c in model.costed_steps(scheme))
-    latency_s = detection_latency_s(spec, scheme)
+    latency_s = model_latency_s(model, scheme, model.bandwidth_hz)
     frames_per_s = spec.camera.fps_hz
     if latency_s > 0:
         frames_per_s = min(frames_per_s, spec.simulation.max_in_flight / latency_s)

@@ -247,24 +247,19 @@ def des_thresholds(
                 .to_numpy()
             )
 
-    def curve(scheme: str, chosen: np.ndarray) -> np.ndarray:
-        if one_per_rep:
-            sub = matrices[scheme][:, np.searchsorted(all_reps, chosen)]
-            return sub.mean(axis=1) if statistic == "mean" else np.quantile(sub, 0.95, axis=1)
-        out = []
-        for point in points:
-            values = np.concatenate([cube[(scheme, point)][r] for r in chosen])
-            out.append(values.mean() if statistic == "mean" else np.quantile(values, 0.95))
-        return np.asarray(out)
-
     def curves(scheme: str, chosen: np.ndarray) -> np.ndarray:
-        """One curve per row of ``chosen`` (resample x point); a resample's curve equals
-        ``curve(scheme, row)`` to the bit (the same reductions along the same axis)."""
-        if not one_per_rep:
-            return np.stack([curve(scheme, row) for row in chosen])
-        sub = matrices[scheme][:, np.searchsorted(all_reps, chosen)]  # point x resample x rep
-        values = sub.mean(axis=2) if statistic == "mean" else np.quantile(sub, 0.95, axis=2)
-        return values.T
+        """The curve of each row of ``chosen`` (a set of replications): resample x point."""
+        if one_per_rep:  # every resample at once, reduced along the replication axis
+            sub = matrices[scheme][:, np.searchsorted(all_reps, chosen)]  # point x row x rep
+            values = sub.mean(axis=2) if statistic == "mean" else np.quantile(sub, 0.95, axis=2)
+            return values.T
+        out = []
+        for row in chosen:
+            per_point = [np.concatenate([cube[(scheme, p)][r] for r in row]) for p in points]
+            out.append(
+                [v.mean() if statistic == "mean" else np.quantile(v, 0.95) for v in per_point]
+            )
+        return np.asarray(out)
 
     result: dict[str, Any] = {"statistic": statistic}
     for name, local in (("B1", "local_motion"), ("B2", "local_task")):
@@ -276,13 +271,14 @@ def des_thresholds(
                 {f"{name}_hz": math.nan, f"{name}_ci_hz": None, f"{name}_bootstrap_found": None}
             )
             continue
-        estimate = _crossing_log(bandwidths, curve(local, reps), curve("edge", reps))
+        local_ms, edge_ms = (curves(scheme, reps[None, :])[0] for scheme in (local, "edge"))
+        estimate = _crossing_log(bandwidths, local_ms, edge_ms)
         boots = []
         if len(reps) >= 2 and math.isfinite(estimate) and bootstrap > 0:
             # every resample in one draw: the same replications as one draw per resample
             chosen = rng.choice(reps, size=(bootstrap, len(reps)), replace=True)
             pairs = zip(curves(local, chosen), curves("edge", chosen), strict=True)
-            boots = [_crossing_log(bandwidths, local_ms, edge_ms) for local_ms, edge_ms in pairs]
+            boots = [_crossing_log(bandwidths, lo, ed) for lo, ed in pairs]
         finite = np.asarray([b for b in boots if math.isfinite(b)])
         alpha = (1 - confidence) / 2
         result[f"{name}_hz"] = estimate
