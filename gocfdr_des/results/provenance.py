@@ -1,4 +1,5 @@
-"""What produced a run: the config hash, the git commit and the run's ``manifest.json``."""
+"""What produced a run: the config hash, the git commit, the numerical environment and the
+run's ``manifest.json``."""
 
 from __future__ import annotations
 
@@ -11,6 +12,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from gocfdr_des import __version__
+from gocfdr_des.results.environment import environment, summary_lines
 
 if TYPE_CHECKING:
     from gocfdr_des.scenario.loader import Scenario
@@ -62,6 +64,7 @@ def manifest(scenario: Scenario, kind: str, executor: str, workers: int | None) 
         "workers": workers,
         "started_utc": utc_now(),
         "kind": kind,
+        "environment": environment(),
     }
 
 
@@ -93,3 +96,15 @@ def paper_warning(manifest: dict[str, Any]) -> str:
         f"{', '.join(f'`{t}`' for t in overrides)}); the published values are for the "
         "unchanged scenario, so differences from them are expected.\n"
     )
+
+
+ENVIRONMENT_HEADING = "## Environment"
+"""The heading of a report's last section: machine and packages, provenance rather than
+results (``gocfdr diff`` leaves it out of the comparison)."""
+
+
+def environment_section(manifest: dict[str, Any]) -> str:
+    """The report's closing section: the CPU, numpy's SIMD level, BLAS and the package
+    versions the run was made with (from ``manifest["environment"]``)."""
+    lines = summary_lines(manifest.get("environment"))
+    return f"{ENVIRONMENT_HEADING}\n\n" + "\n".join(lines) + "\n"

@@ -14,7 +14,7 @@ import pandas as pd
 
 from gocfdr_des.errors import ScenarioError
 from gocfdr_des.results import files, store
-from gocfdr_des.results.provenance import overrides_note, paper_warning
+from gocfdr_des.results.provenance import environment_section, overrides_note, paper_warning
 from gocfdr_des.studies.cosim.reconcile import reconciliation_markdown
 from gocfdr_des.vocabulary import recovery_information_source
 
@@ -318,5 +318,6 @@ def write_cosim_reports(out_dir: str | Path) -> Path:
         "Wall-clock figures (the real-time factor of the co-simulation) are measurements of "
         "the machine, not results: `gocfdr bench` prints them (reports/BENCHMARKS.md).\n"
     )
+    sections.append(environment_section(manifest))
     runs.write_text(files.REPORT_MD, "\n".join(s for s in sections if s))  # "" = no section
     return runs.path(files.REPORT_MD)

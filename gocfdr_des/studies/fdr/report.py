@@ -10,7 +10,7 @@ import pandas as pd
 
 from gocfdr_des.errors import ScenarioError
 from gocfdr_des.results import files, store
-from gocfdr_des.results.provenance import overrides_note, paper_warning
+from gocfdr_des.results.provenance import environment_section, overrides_note, paper_warning
 from gocfdr_des.studies.fdr.figures import gantt, row_label, stacked_breakdown
 from gocfdr_des.vocabulary import FDR_CATEGORIES
 
@@ -278,6 +278,7 @@ def write_fdr_reports(out_dir: str | Path) -> Path:
         calls_markdown(calls),
         "## Model inputs that are assumptions\n",
         _assumptions(spec),
+        environment_section(manifest),
     ]
     report = runs.path(files.REPORT_MD)
     runs.write_text(files.REPORT_MD, "\n".join(s for s in sections if s))  # "" = no section

@@ -17,7 +17,7 @@ from gocfdr_des.reporting.tables import (
     markdown_table,
 )
 from gocfdr_des.results import files, store
-from gocfdr_des.results.provenance import overrides_note, paper_warning
+from gocfdr_des.results.provenance import environment_section, overrides_note, paper_warning
 from gocfdr_des.studies.latency.figures import (
     deadline_miss_vs_bandwidth,
     latency_cdf,
@@ -438,7 +438,7 @@ def write_reports(out_dir: str | Path) -> Path:
             paper_warning(manifest),
             comparison_markdown(comparison) + "\n",
         ]
-    sections += ["## Model assumptions\n", ASSUMPTIONS]
+    sections += ["## Model assumptions\n", ASSUMPTIONS, environment_section(manifest)]
     path = runs.path(files.REPORT_MD)
     runs.write_text(files.REPORT_MD, "\n".join(s for s in sections if s))  # "" = no section
     return path

@@ -14,6 +14,7 @@ import matplotlib.pyplot as plt
 import pandas as pd
 
 from gocfdr_des.results import files
+from gocfdr_des.results.provenance import environment_section
 from gocfdr_des.results.store import RunStore
 
 TORNADO_INPUTS = 12  # bars per tornado plot (the largest swings)
@@ -178,6 +179,8 @@ def write_sensitivity_report(out_dir: str | Path) -> Path:
                 f"`{files.SENSITIVITY_EVALUATIONS_CSV}`)."
             )
         lines.append("")
+    if runs.exists(files.MANIFEST_JSON):
+        lines += ["", environment_section(runs.json(files.MANIFEST_JSON))]
     path = out / files.REPORT_MD
     runs.write_text(files.REPORT_MD, "\n".join(lines).rstrip() + "\n")
     return path
