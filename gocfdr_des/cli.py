@@ -17,6 +17,7 @@ from gocfdr_des import __version__
 from gocfdr_des.channel.link_cli import cmd_link
 from gocfdr_des.errors import (
     EXIT_BAD_INPUT,
+    EXIT_INTERNAL,
     EXIT_OK,
     RunInterrupted,
     ScenarioError,
@@ -111,10 +112,27 @@ def _cmd_schema(args: argparse.Namespace) -> int:
 
 
 def _cmd_report(args: argparse.Namespace) -> int:
+    from gocfdr_des.results.environment import summary_lines
+    from gocfdr_des.results.files import MANIFEST_JSON
+    from gocfdr_des.results.store import read_json
     from gocfdr_des.studies.registry import write_report
 
-    print(write_report(Path(args.dir)))
+    path = write_report(Path(args.dir))
+    recorded = read_json(Path(args.dir) / MANIFEST_JSON).get("environment")
+    print("made with:", *summary_lines(recorded), sep="\n", file=sys.stderr)
+    print(path)
     return EXIT_OK
+
+
+def _cmd_diff(args: argparse.Namespace) -> int:
+    from gocfdr_des.results.compare import compare_trees
+
+    for name in ("committed", "fresh"):
+        if not Path(getattr(args, name)).is_dir():
+            raise ScenarioError(f"{getattr(args, name)} is not a folder", path=name.upper())
+    result = compare_trees(Path(args.committed), Path(args.fresh), exact=args.exact)
+    print("\n".join(result.lines()))
+    return EXIT_OK if result.ok else EXIT_INTERNAL
 
 
 def _cmd_batch(args: argparse.Namespace) -> int:
@@ -306,6 +324,20 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("report", help="rebuild the report of a run directory from its files")
     p.add_argument("dir")
     p.set_defaults(func=_cmd_report)
+
+    p = sub.add_parser(
+        "diff",
+        help="compare a fresh report tree with the committed one under the reproducibility "
+        "contract (exit 1 when a result differs)",
+    )
+    p.add_argument("committed", help="the reference tree, e.g. reports")
+    p.add_argument("fresh", help="the tree to check, e.g. out/reports")
+    p.add_argument(
+        "--exact",
+        action="store_true",
+        help="ask for identical results (same lock, same machine), not the tolerances",
+    )
+    p.set_defaults(func=_cmd_diff)
 
     p = sub.add_parser(
         "claims",

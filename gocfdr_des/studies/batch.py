@@ -22,10 +22,10 @@ import contextlib
 from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-
-from tqdm import tqdm
+from typing import Any
 
 from gocfdr_des.errors import ScenarioError
+from gocfdr_des.progress import progress_bar
 from gocfdr_des.scenario.loader import Scenario, load_scenario
 from gocfdr_des.studies.executors import Task, check_workers, completed, default_workers
 from gocfdr_des.studies.registry import STUDY_KINDS, kind_of
@@ -75,7 +75,8 @@ def run_batch(
     total = sum(units_of(s) for s in scenarios)
     quick = [s for s in scenarios if kind_of(s.spec).name in SIDE_BY_SIDE_KINDS]
     quick_ids = {id(s) for s in quick}
-    with tqdm(total=total, desc="reports", unit="unit", disable=not progress, position=0) as bar:
+    bar = progress_bar(total=total, desc="reports", unit="unit", disable=not progress, position=0)
+    with bar:
         _run_side_by_side(quick, root, force, bar, workers or default_workers())
         for scenario in scenarios:
             if id(scenario) in quick_ids:
@@ -137,7 +138,7 @@ def run_one_serial(job: _QuickRun) -> str:
 
 
 def _run_side_by_side(
-    scenarios: Sequence[Scenario], root: Path, force: bool, bar: tqdm, workers: int
+    scenarios: Sequence[Scenario], root: Path, force: bool, bar: Any, workers: int
 ) -> None:
     """Run ``scenarios`` on ``workers`` processes, one scenario per process at a time: the
     largest first, the rest cheapest first (their planned order). A failed scenario stops

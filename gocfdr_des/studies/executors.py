@@ -22,9 +22,9 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
 import pandas as pd
-from tqdm import tqdm
 
 from gocfdr_des.errors import ScenarioError, excerpt
+from gocfdr_des.progress import progress_bar
 from gocfdr_des.results.point_store import BadPointFile, PointStore, validate_key
 
 if TYPE_CHECKING:
@@ -347,7 +347,7 @@ def run_tasks(
                 print(f"gocfdr: warning: {exc}; recomputing this point", file=sys.stderr)
         pending.append((position, task))
 
-    bar = tqdm(
+    bar = progress_bar(
         total=len(task_list),
         initial=len(results),
         desc=desc,

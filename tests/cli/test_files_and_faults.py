@@ -151,15 +151,20 @@ def _damage(path: Path, how: str, other: Path) -> None:
         path.write_bytes(path.read_bytes()[: path.stat().st_size // 2])
     elif how == "empty":
         path.write_bytes(b"")
-    elif how == "damaged":  # the column data (the footer has bytes no reader uses)
-        data = bytearray(path.read_bytes())
-        data[len(data) // 10] ^= 0xFF
-        path.write_bytes(bytes(data))
+    elif how == "altered":  # a valid Parquet file, its identity kept, one value changed
+        import pyarrow as pa
+        import pyarrow.parquet as pq
+
+        table = pq.read_table(path)
+        frame = table.to_pandas()
+        frame.loc[0, "latency_ms"] = frame.loc[0, "latency_ms"] + 1.0
+        altered = pa.Table.from_pandas(frame, preserve_index=False)
+        pq.write_table(altered.replace_schema_metadata(table.schema.metadata), path)
     elif how == "foreign":
         path.write_bytes(other.read_bytes())
 
 
-@pytest.mark.parametrize("how", ["truncated", "empty", "damaged", "foreign"])
+@pytest.mark.parametrize("how", ["truncated", "empty", "altered", "foreign"])
 def test_bad_point_file_is_recomputed_with_a_warning(how, tmp_path, capsys) -> None:
     out = tmp_path / "run"
     assert main(_run(out)) == 0
@@ -170,6 +175,8 @@ def test_bad_point_file_is_recomputed_with_a_warning(how, tmp_path, capsys) -> N
     assert main(_run(out, "--resume")) == 0
     err = _err(capsys)
     assert "warning" in err and "point-00001-edge" in err and "recomputing" in err
+    if how == "altered":  # only the rows' checksum can tell
+        assert "checksum mismatch" in err
     assert (out / "summary.csv").read_text() == summary
 
 

@@ -6,10 +6,14 @@ from __future__ import annotations
 from pathlib import Path
 
 import pandas as pd
+import pytest
 
 from gocfdr_des.scenario.loader import load_scenario
 from gocfdr_des.studies.cosim.kind import EPISODES_PER_TASK, tasks
 from gocfdr_des.studies.cosim.point import CosimPayload, simulate_cosim_point
+
+#: results that depend on the numerical environment (make repro-check)
+pytestmark = pytest.mark.repro
 
 SCENARIOS = Path(__file__).resolve().parents[2] / "scenarios"
 

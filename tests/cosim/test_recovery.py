@@ -39,6 +39,9 @@ from gocfdr_des.cosim.twin import (
     relevant_bodies,
 )
 
+#: results that depend on the numerical environment (make repro-check)
+pytestmark = pytest.mark.repro
+
 MAX_ROUNDS = 6
 
 

@@ -17,6 +17,9 @@ from gocfdr_des.cosim.task.plans import nominal_plan
 from gocfdr_des.cosim.task.specs import TASK_NAMES, task_spec
 from gocfdr_des.cosim.triplets import Triplet
 
+#: results that depend on the numerical environment (make repro-check)
+pytestmark = pytest.mark.repro
+
 
 @functools.cache
 def _nominal(task: str, seed: int) -> EpisodeResult:
@@ -68,16 +71,36 @@ def test_object_drop_is_detected_at_task_level(task: str) -> None:
     assert not result.success
 
 
+#: placement-noise draws per task, and the share of the broken placements that must be
+#: detected: a misplaced object can come to rest where its scene-graph relation still holds
+#: (a banana on the bin's rim still overlaps the bin), and an offset can even leave the
+#: object in place, so detection is a rate asserted with a margin. Which draws are missed
+#: changes with MuJoCo's version and the CPU (with MuJoCo 4.2.0 on an AMD EPYC: 12/12,
+#: 12/12 and 9 of grocery packing's 11 broken placements); the rule that a detection is a
+#: task-level break after the fault does not.
+PLACEMENT_DRAWS, PLACEMENT_DETECTED_SHARE = 12, 2 / 3
+
+
 @pytest.mark.slow
+@pytest.mark.repro
 @pytest.mark.parametrize("task", TASK_NAMES)
 def test_placement_noise_is_detected_at_task_level(task: str) -> None:
-    noise = PlacementNoise(at_s=4.0, rng=np.random.default_rng(7))
-    result = run_episode(task, 0, [noise])
-    assert result.faults[0].kind == "placement_noise"
-    detection = result.detections[0]
-    assert detection.level == "task"
-    assert detection.evidence[0].relation in ("inside", "standing on")
-    assert detection.time_s > result.faults[0].time_s
+    broken = detected = 0
+    for draw in range(PLACEMENT_DRAWS):
+        noise = PlacementNoise(at_s=4.0, rng=np.random.default_rng(draw))
+        result = run_episode(task, 0, [noise])
+        assert [f.kind for f in result.faults] == ["placement_noise"]
+        broken += not result.success
+        if not result.detections:
+            continue
+        detected += 1
+        detection = result.detections[0]
+        assert detection.level == "task"
+        assert detection.evidence[0].relation in ("inside", "standing on")
+        # the object must settle before its relation is judged; within a few seconds
+        assert 0.0 < detection.time_s - result.faults[0].time_s < 8.0
+    assert broken >= PLACEMENT_DRAWS // 2  # an offset of 12-18 cm mostly breaks a placement
+    assert detected >= PLACEMENT_DETECTED_SHARE * broken, f"{detected} of {broken} detected"
 
 
 @pytest.mark.slow

@@ -12,6 +12,9 @@ from gocfdr_des.scenario import load_scenario
 
 from helpers import PAPER, PAPER_TABLE_II, REPO
 
+#: results that depend on the numerical environment (make repro-check)
+pytestmark = pytest.mark.repro
+
 REPORTS = REPO / "reports" / "paper"
 
 

@@ -1,14 +1,26 @@
 """Every shipped scenario validates, runs, and reproduces its committed report: a run capped
-to its first replications gives exactly the committed rows of those replications (the
-committed reports ran every replication, on the process pool; these runs use other counts
-and executors, so the same seed must give the same rows whatever the count or executor)."""
+to its first replications gives the committed rows of those replications (the committed
+reports ran every replication, on the process pool; these runs use other counts and
+executors, so the same seed must give the same rows whatever the count or executor).
+
+How closely, is the reproducibility contract (docs/reproducibility.md): on the machine and
+lock that made the committed reports (same environment fingerprint) the rows are equal to
+the bit; elsewhere the discrete-event kinds agree within a relative 1e-9 on every number,
+and the co-simulation's episodes, whose contact physics is chaotic, agree as populations
+(per point, no Fisher exact test on the success, detection and collision counts tells
+them apart at a family-wise 1 %, Holm)."""
 
 from __future__ import annotations
+
+import json
 
 import pandas as pd
 import pytest
 
 from gocfdr_des import load_scenario, run
+from gocfdr_des.results.compare import ALPHA, REL_TOL
+from gocfdr_des.results.compare_episodes import compare_episodes
+from gocfdr_des.results.environment import environment, fingerprint
 
 from helpers import REPO, shipped_scenarios
 
@@ -42,6 +54,25 @@ def _first_replications(table: pd.DataFrame, count: int) -> pd.DataFrame:
     return part.sort_values(list(part.columns[: min(8, len(part.columns))]), kind="stable")
 
 
+def _made_here(committed) -> bool:
+    """Whether the committed run was made in this environment (same fingerprint)."""
+    recorded = json.loads((committed / "manifest.json").read_text()).get("environment")
+    return bool(recorded) and fingerprint(recorded) == fingerprint(environment())
+
+
+def _assert_reproduced(kind: str, fresh: pd.DataFrame, expected: pd.DataFrame, exact: bool):
+    fresh, expected = fresh.reset_index(drop=True), expected.reset_index(drop=True)
+    # a difference here means a changed model or a stale committed report (make reports)
+    if exact:
+        pd.testing.assert_frame_equal(fresh, expected, check_exact=True)
+    elif kind == "cosim":
+        result = compare_episodes(expected, fresh, alpha=ALPHA)
+        assert result.reproduced, result.lines()
+    else:
+        pd.testing.assert_frame_equal(fresh, expected, check_exact=False, rtol=REL_TOL, atol=0)
+
+
+@pytest.mark.repro
 @pytest.mark.parametrize("path", shipped_scenarios(), ids=lambda p: p.stem)
 def test_shipped_scenario_reproduces_its_committed_report(path, tmp_path) -> None:
     scenario = load_scenario(path)
@@ -74,10 +105,7 @@ def test_shipped_scenario_reproduces_its_committed_report(path, tmp_path) -> Non
     fresh = _first_replications(_read(out / name), limit)
     expected = _first_replications(_read(committed / name), limit)
     assert len(fresh) > 0
-    # a difference here means a changed model or a stale committed report (make reports)
-    pd.testing.assert_frame_equal(
-        fresh.reset_index(drop=True), expected.reset_index(drop=True), check_exact=True
-    )
+    _assert_reproduced(kind, fresh, expected, exact=_made_here(committed))
 
 
 def _check_sensitivity(scenario, path) -> None:

@@ -4,10 +4,15 @@ copies byte for byte, and every point of fdr_frameworks resamples them."""
 
 from __future__ import annotations
 
+import pytest
+
 from gocfdr_des.scenario import load_scenario
 from gocfdr_des.studies.cosim.motions import export_motions
 
 from helpers import PAPER, REPO
+
+#: results that depend on the numerical environment (make repro-check)
+pytestmark = pytest.mark.repro
 
 SHIPPED = PAPER / "fdr" / "motions"
 COSIM_REPORTS = [REPO / "reports" / "paper" / n for n in ("cosim_task_level", "cosim_motion_level")]
