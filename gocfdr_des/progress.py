@@ -45,6 +45,7 @@ class LineProgress:
         self.interval_s, self.disable = interval_s, disable
         self.postfix = ""
         self._start = self._last = time.monotonic()
+        self._printed_n: float | None = None
 
     def __enter__(self) -> LineProgress:
         return self
@@ -71,7 +72,8 @@ class LineProgress:
     def close(self) -> None:
         if self.disable:
             return
-        self._print(time.monotonic())
+        if self._printed_n != self.n:  # the last state, unless just printed
+            self._print(time.monotonic())
         self.disable = True
 
     def line(self, now: float) -> str:
@@ -87,6 +89,7 @@ class LineProgress:
 
     def _print(self, now: float) -> None:
         if not self.disable:
+            self._printed_n = self.n
             print(self.line(now), file=self.file, flush=True)
 
 

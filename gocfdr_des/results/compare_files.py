@@ -131,6 +131,8 @@ def _report_lines(path: Path) -> list[str]:
         else:
             rtf_column = None
         out.append(line)
+    while out and not out[-1].strip():  # the blank lines before a cut section
+        out.pop()
     return out
 
 

@@ -5,8 +5,9 @@ table (``CLAIMS.md``) of every group with published reference values.
 Each scenario ``<group>/<name>.yaml`` is written to ``<out_root>/<group>/<name>/``. The
 order is by study kind (latency, then fdr, then cosim) and, within a kind, by the number of
 simulated units (points x replications), so the paper's tables are done within the first
-minute and the long MuJoCo batches come at the end. The batch bar counts those units, so
-its rate and time left reflect the work, not the number of files.
+minute and the long MuJoCo batches come at the end. The batch bar counts the estimated
+core-seconds of each scenario (:func:`estimated_core_s`), so its rate and time left reflect
+the work, not the number of files.
 
 The scenarios of seconds (every kind but the co-simulation) run side by side, one per core,
 each on one core (the serial executor): most have a few points, so a pool per scenario
@@ -42,6 +43,21 @@ def planned_order(scenarios: Sequence[Scenario]) -> list[Scenario]:
     return sorted(scenarios, key=lambda s: (rank[kind_of(s.spec).name], units_of(s), str(s.source)))
 
 
+#: core-seconds per cost unit of each kind, and per scenario (reports, figures), measured
+#: by ``make refresh-reports`` on the 2-core AMD EPYC machine: the progress bar counts
+#: estimated core-seconds, so its rate and its time left mean something from the start
+KIND_CORE_S_PER_UNIT = {"latency": 0.006, "fdr": 0.0013, "sensitivity": 0.0015, "cosim": 0.0011}
+SCENARIO_OVERHEAD_CORE_S = 2.0
+
+
+def estimated_core_s(scenario: Scenario) -> float:
+    """Estimated core-seconds of a scenario: its cost units (a latency unit per UE of the
+    cell) at its kind's measured cost, plus the per-scenario overhead."""
+    kind = kind_of(scenario.spec).name
+    units = units_of(scenario) * (scenario.spec.cell.ues if kind == "latency" else 1)
+    return SCENARIO_OVERHEAD_CORE_S + units * KIND_CORE_S_PER_UNIT[kind]
+
+
 def units_of(scenario: Scenario) -> int:
     """Cost units of a scenario: points x replications x its kind's unit cost."""
     kind = kind_of(scenario.spec).name
@@ -72,10 +88,10 @@ def run_batch(
     check_workers(workers, path="--workers")
     scenarios = planned_order([load_scenario(p) for p in paths])
     root = Path(out_root)
-    total = sum(units_of(s) for s in scenarios)
+    total = round(sum(estimated_core_s(s) for s in scenarios))
     quick = [s for s in scenarios if kind_of(s.spec).name in SIDE_BY_SIDE_KINDS]
     quick_ids = {id(s) for s in quick}
-    bar = progress_bar(total=total, desc="reports", unit="unit", disable=not progress, position=0)
+    bar = progress_bar(total=total, desc="reports", unit="core-s", disable=not progress, position=0)
     with bar:
         _run_side_by_side(quick, root, force, bar, workers or default_workers())
         for scenario in scenarios:
@@ -90,7 +106,7 @@ def run_batch(
                     force=force,
                     workers=workers,
                 )
-            bar.update(units_of(scenario))
+            bar.update(estimated_core_s(scenario))
     write_group_claims(scenarios, root)
     return [_out_dir(root, s) for s in scenarios]
 
@@ -154,7 +170,7 @@ def _run_side_by_side(
     executor = "serial" if workers == 1 or len(order) == 1 else "processes"
     for position, _ in completed(jobs, run_one_serial, executor=executor, workers=workers):
         bar.set_postfix_str(_label(order[position]))
-        bar.update(units_of(order[position]))
+        bar.update(estimated_core_s(order[position]))
 
 
 def write_group_claims(scenarios: Sequence[Scenario], root: Path) -> list[Path]:
