@@ -5,7 +5,10 @@ log``) with one long line of redraws. When standard error is not a terminal,
 :func:`progress_bar` returns a :class:`LineProgress` instead: the same ``update`` /
 ``set_postfix_str`` / ``close`` calls, printing one line at most every ``interval_s``
 seconds and one at the end. Both estimate the time left from the average rate since the
-start (tqdm's ``smoothing=0``), which the units a caller counts make meaningful.
+start, which the units a caller counts make meaningful. A caller that knows the rate to
+expect (``prior_rate``, units per second: a batch counting estimated core-seconds expects
+one per core) has it count as :data:`PRIOR_S` seconds of work already seen, so the first
+minute's estimate is not ruled by whichever small job happened to finish first.
 """
 
 from __future__ import annotations
@@ -18,6 +21,29 @@ from tqdm import tqdm
 
 #: seconds between two lines of a :class:`LineProgress`
 LINE_INTERVAL_S = 30.0
+#: seconds of work at the expected rate that the rate estimate starts from
+PRIOR_S = 60.0
+
+
+def blended_rate(done: float, elapsed_s: float, prior_rate: float | None) -> float:
+    """Units per second: the average since the start, with ``prior_rate`` counted as
+    :data:`PRIOR_S` seconds already observed (``None``: the plain average)."""
+    if prior_rate is None:
+        return done / elapsed_s if elapsed_s > 0 else 0.0
+    return (done + prior_rate * PRIOR_S) / (elapsed_s + PRIOR_S)
+
+
+class _PriorTqdm(tqdm):
+    """tqdm whose time left uses :func:`blended_rate`."""
+
+    prior_rate: float | None = None
+
+    @property
+    def format_dict(self) -> dict[str, Any]:
+        values = super().format_dict
+        done = values["n"] - values.get("initial", 0)
+        values["rate"] = blended_rate(done, values["elapsed"], self.prior_rate) or None
+        return values
 
 
 def _clock(seconds: float) -> str:
@@ -38,14 +64,19 @@ class LineProgress:
         file: TextIO | None = None,
         interval_s: float = LINE_INTERVAL_S,
         disable: bool = False,
+        prior_rate: float | None = None,
+        unit: str = "it",
     ) -> None:
         self.total, self.n, self.desc = float(total), float(initial), desc
         self.initial = float(initial)
         self.file = file or sys.stderr
         self.interval_s, self.disable = interval_s, disable
+        self.prior_rate, self.unit = prior_rate, unit
         self.postfix = ""
         self._start = self._last = time.monotonic()
         self._printed_n: float | None = None
+        if self.initial > 0:  # what a resumed run starts from
+            self._print(self._start)
 
     def __enter__(self) -> LineProgress:
         return self
@@ -82,10 +113,12 @@ class LineProgress:
         done = self.n - self.initial
         share = self.n / self.total if self.total > 0 else 1.0
         left = ""
-        if done > 0 and self.n < self.total:
-            left = f", about {_clock(elapsed * (self.total - self.n) / done)} left"
+        rate = blended_rate(done, elapsed, self.prior_rate)
+        if rate > 0 and self.n < self.total:
+            left = f", about {_clock((self.total - self.n) / rate)} left"
         where = f" ({self.postfix})" if self.postfix else ""
-        return f"{self.desc}: {share:.0%} after {_clock(elapsed)}{left}{where}"
+        count = f"{self.n:.0f}/{self.total:.0f} {self.unit}"
+        return f"{self.desc}: {count} ({share:.0%}) after {_clock(elapsed)}{left}{where}"
 
     def _print(self, now: float) -> None:
         if not self.disable:
@@ -94,9 +127,21 @@ class LineProgress:
 
 
 def progress_bar(
-    *, total: float, desc: str, unit: str = "it", disable: bool = False, **options: Any
+    *,
+    total: float,
+    desc: str,
+    unit: str = "it",
+    disable: bool = False,
+    prior_rate: float | None = None,
+    **options: Any,
 ) -> tqdm | LineProgress:
-    """A tqdm bar when standard error is a terminal, else a :class:`LineProgress`."""
+    """A tqdm bar when standard error is a terminal, else a :class:`LineProgress`; both
+    estimate the time left with :func:`blended_rate`."""
     if sys.stderr.isatty():
-        return tqdm(total=total, desc=desc, unit=unit, disable=disable, smoothing=0, **options)
-    return LineProgress(total, desc, initial=options.get("initial", 0), disable=disable)
+        bar = _PriorTqdm(total=total, desc=desc, unit=unit, disable=disable, **options)
+        bar.prior_rate = prior_rate
+        return bar
+    initial = options.get("initial", 0)
+    return LineProgress(
+        total, desc, initial=initial, disable=disable, prior_rate=prior_rate, unit=unit
+    )

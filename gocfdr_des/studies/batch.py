@@ -91,9 +91,12 @@ def run_batch(
     total = round(sum(estimated_core_s(s) for s in scenarios))
     quick = [s for s in scenarios if kind_of(s.spec).name in SIDE_BY_SIDE_KINDS]
     quick_ids = {id(s) for s in quick}
-    bar = progress_bar(total=total, desc="reports", unit="core-s", disable=not progress, position=0)
+    cores = workers or default_workers()
+    bar = progress_bar(
+        total=total, desc="reports", unit="core-s", disable=not progress, prior_rate=cores
+    )
     with bar:
-        _run_side_by_side(quick, root, force, bar, workers or default_workers())
+        _run_side_by_side(quick, root, force, bar, cores)
         for scenario in scenarios:
             if id(scenario) in quick_ids:
                 continue
