@@ -17,7 +17,6 @@ from gocfdr_des import __version__
 from gocfdr_des.channel.link_cli import cmd_link
 from gocfdr_des.errors import (
     EXIT_BAD_INPUT,
-    EXIT_INTERNAL,
     EXIT_OK,
     RunInterrupted,
     ScenarioError,
@@ -124,6 +123,10 @@ def _cmd_report(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+#: ``gocfdr diff``'s status when a result differs (as diff(1): 0 same, 1 different)
+EXIT_RESULTS_DIFFER = 1
+
+
 def _cmd_diff(args: argparse.Namespace) -> int:
     from gocfdr_des.results.compare import compare_trees
 
@@ -132,7 +135,7 @@ def _cmd_diff(args: argparse.Namespace) -> int:
             raise ScenarioError(f"{getattr(args, name)} is not a folder", path=name.upper())
     result = compare_trees(Path(args.committed), Path(args.fresh), exact=args.exact)
     print("\n".join(result.lines()))
-    return EXIT_OK if result.ok else EXIT_INTERNAL
+    return EXIT_OK if result.ok else EXIT_RESULTS_DIFFER
 
 
 def _cmd_batch(args: argparse.Namespace) -> int:

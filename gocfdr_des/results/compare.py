@@ -92,43 +92,48 @@ def _files(run: Path) -> set[Path]:
     }
 
 
-def _kind(run: Path) -> str | None:
+def _manifest_field(run: Path, key: str) -> Any:
+    """One field of a run folder's manifest (``None`` when it cannot be read)."""
     try:
-        return json.loads((run / "manifest.json").read_text(encoding="utf-8")).get("kind")
+        return json.loads((run / "manifest.json").read_text(encoding="utf-8")).get(key)
     except (OSError, ValueError, AttributeError):
         return None
 
 
-def _file_differences(committed: Path, fresh: Path, names: set[Path], rel_tol: float) -> tuple:
-    """(differences of result files, count of figures that were redrawn)."""
-    found, redrawn = [], 0
+def _exact_differences(committed: Path, fresh: Path, names: set[Path]) -> dict[Path, str]:
+    """The files of ``names`` that are not equal (provenance masked), and why."""
+    found = {}
     for name in sorted(names):
-        why = file_difference(committed / name, fresh / name, rel_tol)
-        if why is None:
-            continue
-        if name.suffix in IMAGE_SUFFIXES and rel_tol > 0:
-            redrawn += 1
-        else:
-            found.append(f"{name}: {why}")
-    return found, redrawn
+        why = file_difference(committed / name, fresh / name, 0.0)
+        if why is not None:
+            found[name] = why
+    return found
 
 
 def compare_runs(committed: Path, fresh: Path, *, exact: bool = False, name: str = "") -> Verdict:
     """The verdict of one run folder (see the module docstring); ``exact``: only
     ``identical`` passes."""
     name = name or fresh.name
-    kind = _kind(committed)
+    kind = _manifest_field(committed, "kind")
     old, new = _files(committed), _files(fresh)
     missing = [f"only committed: {p}" for p in sorted(old - new)]
     missing += [f"only fresh: {p}" for p in sorted(new - old)]
-    exact_found, _ = _file_differences(committed, fresh, old & new, 0.0)
-    if not exact_found and not missing:
+    unequal = _exact_differences(committed, fresh, old & new)
+    if not unequal and not missing:
         return Verdict(name, "identical", kind=kind)
     if exact:
-        return Verdict(name, "differs", tuple((missing + exact_found)[:5]), kind)
+        found = [f"{p}: {why}" for p, why in unequal.items()]
+        return Verdict(name, "differs", tuple((missing + found)[:5]), kind)
     if kind == "cosim":
         return _cosim_verdict(committed, fresh, name, missing)
-    found, redrawn = _file_differences(committed, fresh, old & new, REL_TOL)
+    # only the files that are not equal need the tolerance; figures are drawn from tables
+    redrawn = sum(p.suffix in IMAGE_SUFFIXES for p in unequal)
+    found = [
+        f"{p}: {why}"
+        for p in unequal
+        if p.suffix not in IMAGE_SUFFIXES
+        and (why := file_difference(committed / p, fresh / p, REL_TOL)) is not None
+    ]
     if found or missing:
         return Verdict(name, "differs", tuple((missing + found)[:5]), kind)
     note = f"every number within rel {REL_TOL:g}"
@@ -159,21 +164,17 @@ def _run_folders(root: Path) -> dict[str, Path]:
 
 
 def _loose_files(root: Path, runs: dict[str, Path]) -> dict[str, Path]:
-    inside = [r for r in runs.values()]
     return {
         p.relative_to(root).as_posix(): p
         for p in root.rglob("*.md")
-        if not any(p.is_relative_to(r) for r in inside)
+        if not any(p.is_relative_to(run) for run in runs.values())
     }
 
 
 def _recorded_environment(runs: dict[str, Path]) -> dict[str, Any] | None:
-    for run in sorted(runs.values()):
-        try:
-            return json.loads((run / "manifest.json").read_text()).get("environment")
-        except (OSError, ValueError, AttributeError):
-            continue
-    return None
+    """The environment of the first run folder that records one."""
+    recorded = (_manifest_field(run, "environment") for run in sorted(runs.values()))
+    return next((env for env in recorded if env), None)
 
 
 def compare_trees(committed: Path, fresh: Path, *, exact: bool = False) -> TreeComparison:

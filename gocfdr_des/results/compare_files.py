@@ -26,6 +26,8 @@ import re
 from pathlib import Path
 from typing import Any
 
+from gocfdr_des.results.environment import ENVIRONMENT_HEADING
+
 #: manifest fields that describe how and where a run was made, not what it found
 PROVENANCE = frozenset(
     {
@@ -47,7 +49,6 @@ WALL_CLOCK_COLUMNS = frozenset({"wall_s", "build_s", "real_time_factor", "real_t
 IMAGE_SUFFIXES = frozenset({".png", ".gif"})
 TEXT_SUFFIXES = frozenset({".md", ".tex", ".txt"})
 _NUMBER = re.compile(r"[-+]?(?:\d+\.\d*|\.\d+|\d+)(?:[eE][-+]?\d+)?")
-_ENVIRONMENT_HEADING = "## Environment"
 
 
 def numbers_close(a: str, b: str, rel_tol: float) -> bool:
@@ -116,7 +117,7 @@ def _report_lines(path: Path) -> list[str]:
     """A report's lines with the machine's measurements masked (see the module docstring)."""
     out, rtf_column = [], None
     for line in path.read_text(encoding="utf-8").splitlines():
-        if line.startswith(_ENVIRONMENT_HEADING):
+        if line.startswith(ENVIRONMENT_HEADING):
             break  # the closing section describes the machine
         line = re.sub(r"\(commit `[0-9a-f]+`\)", "(commit `...`)", line)
         if line.startswith("Real-time factor"):

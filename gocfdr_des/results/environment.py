@@ -173,6 +173,11 @@ def _short(value: Any) -> str:
     return text if len(text) <= 80 else text[:77] + "..."
 
 
+ENVIRONMENT_HEADING = "## Environment"
+"""The heading of a report's closing section (:func:`summary_lines`): provenance, not
+results, so ``gocfdr diff`` leaves it out of the comparison."""
+
+
 def summary_lines(env: dict[str, Any] | None) -> list[str]:
     """A few lines for a report: CPU, SIMD level, BLAS, the packages and the variables."""
     if not env:

@@ -12,7 +12,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from gocfdr_des import __version__
-from gocfdr_des.results.environment import environment, summary_lines
+from gocfdr_des.results.environment import ENVIRONMENT_HEADING, environment, summary_lines
 
 if TYPE_CHECKING:
     from gocfdr_des.scenario.loader import Scenario
@@ -96,11 +96,6 @@ def paper_warning(manifest: dict[str, Any]) -> str:
         f"{', '.join(f'`{t}`' for t in overrides)}); the published values are for the "
         "unchanged scenario, so differences from them are expected.\n"
     )
-
-
-ENVIRONMENT_HEADING = "## Environment"
-"""The heading of a report's last section: machine and packages, provenance rather than
-results (``gocfdr diff`` leaves it out of the comparison)."""
 
 
 def environment_section(manifest: dict[str, Any]) -> str:
