@@ -411,7 +411,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     add_perception_parser(sub)
 
-    # issue 11, perc-profile: gocfdr profile (measure / project / tabulate)
+    # gocfdr profile (measure / project / tabulate)
     from gocfdr_des.perception.profile_cli import add_profile_parser
 
     add_profile_parser(sub)

@@ -5,7 +5,7 @@ Every user-facing quantity may be written with a unit (``"24 MHz"``, ``"50 m"``,
 Power-like decibel quantities (``"24 dBm"``, ``"-174 dBm/Hz"``, ``"7 dB"``) are handled
 here directly because pint's logarithmic units do not compose with ``/Hz``.
 
-Rules (issue 14, hostile input):
+Rules (hostile input):
 
 - A quantity is one number and at most one unit, nothing else: ``NUMBER [UNIT]`` where
   UNIT is unit names joined by ``/`` or ``*`` with optional small integer powers (``m/s``,

@@ -33,7 +33,7 @@ from gocfdr_des.sim.cell import ue_distances_m
 from gocfdr_des.sim.engine import simulate_throughput
 
 SCHEME = "local_motion"
-TARGET_EVENTS_RATIO = 0.8  # issue 10: events/s of the DES at >= 0.8 of bare SimPy
+TARGET_EVENTS_RATIO = 0.8  # events/s of the DES at >= 0.8 of bare SimPy
 
 
 def _events(env: simpy.Environment) -> int:

@@ -23,9 +23,9 @@ from gocfdr_des.bench.load import load_average
 from gocfdr_des.scenario.loader import load_scenario
 
 TARGET_REAL_TIME_FACTOR = 50.0
-"""Median simulated seconds per wall second of a coupled two-arm GoC episode (issue 10)."""
+"""Median simulated seconds per wall second of a coupled two-arm GoC episode."""
 TARGET_BARE_RATIO = 0.9
-"""Coupled over bare-physics real-time factor (issue 10)."""
+"""Coupled over bare-physics real-time factor."""
 
 
 @contextlib.contextmanager

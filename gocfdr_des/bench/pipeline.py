@@ -25,7 +25,7 @@ from gocfdr_des.scenario.loader import load_scenario
 from gocfdr_des.sim.engine import simulate_throughput
 
 SCHEME = "local_motion"
-TARGET_RATIO = 0.8  # issue 10: the DES at >= 0.8 of bare SimPy
+TARGET_RATIO = 0.8  # the DES at >= 0.8 of bare SimPy
 
 
 def bare_simpy_frames(

@@ -5,7 +5,7 @@ times back to back, 1, 2, 2 and 1 workers (2, 1, 1, 2 in every other run), and t
 speed-up from the sums of each side: this machine's speed drifts by tens of percent within
 a minute, and the mirrored order cancels a drift that is linear over the run instead of
 charging it to one side. It prints the speed-up of every run next to the load average at
-its end: the target (issue 10) is a speed-up of at least
+its end: the target is a speed-up of at least
 :data:`TARGET_SPEEDUP` in *every* run. The machine's other tenants share its cores, so a
 loaded run measures less than the pool can do; the load column says how busy it was.
 
@@ -42,10 +42,10 @@ SWEEP_OVERRIDES = [
 """The benchmark's sweep: ``fading_sweep.yaml`` with 16 bandwidths x 200 replications."""
 
 SWEEP_RUNS = 8
-"""Runs of the 1-worker / 2-worker pair (issue 10: the target holds in every run of 8)."""
+"""Runs of the 1-worker / 2-worker pair (the target holds in every run of 8)."""
 
 TARGET_SPEEDUP = 1.8
-"""2-worker speed-up over 1 worker that every run must reach (issue 10)."""
+"""2-worker speed-up over 1 worker that every run must reach."""
 
 SPIN_ITERATIONS = 10_000_000
 """Iterations of :func:`spin` for the machine's 2-process reference (about 0.6 s a worker)."""

@@ -1,5 +1,5 @@
 """The digital twin built from contours: extruded prisms instead of exact boxes (paper Sec.
-III-C, IV-B "Edge points", IV-D; issue 11, deliverable 4).
+III-C, IV-B "Edge points", IV-D).
 
 The paper's edge server reconstructs the twin from the object edge points the UE sends.
 :class:`ContourTwin` does that: each body is the prism of its top-view contour (a closed

@@ -1,4 +1,4 @@
-"""Scene graphs from the real perception pipeline on rendered frames (issue 11, paper Sec.
+"""Scene graphs from the real perception pipeline on rendered frames (paper Sec.
 III-B/C), in place of the physics scene graph of :mod:`gocfdr_des.cosim.scene_graph`.
 
 :class:`PipelineSceneGraphBuilder` has the interface the co-simulation's detectors consume

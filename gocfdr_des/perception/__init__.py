@@ -1,4 +1,4 @@
-"""Perception (issue 11): a calibrated RGB-D camera, rendered data and the paper's pipeline.
+"""Perception: a calibrated RGB-D camera, rendered data and the paper's pipeline.
 
 The paper's perception side (Sec. III-B/C) as real computation on MuJoCo-rendered frames:
 camera and depth-noise model, dataset generation with ground truth from physics, and the

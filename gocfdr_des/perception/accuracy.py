@@ -1,6 +1,6 @@
 """Measured relation accuracy (``accuracy.json``) as per-check detection error probabilities.
 
-The scene-graph network's held-out accuracy (issue 11, deliverable 2; written by
+The scene-graph network's held-out accuracy (written by
 ``gocfdr perception train``) counts, per relation ``r``, over ordered (subject, object) node
 pairs of the test frames whose truth is one relation or ``none`` (one-vs-rest):
 

@@ -1,4 +1,4 @@
-"""The calibrated RGB-D camera ``rgbd`` of the factory cells, rendered with MuJoCo (issue 11).
+"""The calibrated RGB-D camera ``rgbd`` of the factory cells, rendered with MuJoCo.
 
 Every cell (``models/cosim/cell_common.xml``) mounts a camera ``rgbd`` above the table. It is
 rendered offscreen with ``mujoco.Renderer`` (headless on the CPU with ``MUJOCO_GL=egl``) in

@@ -1,4 +1,4 @@
-"""``gocfdr perception ...``: the perception pipeline's commands (issue 11).
+"""``gocfdr perception ...``: the perception pipeline's commands.
 
 ``dataset`` renders the RGB-D dataset with ground truth (:mod:`.dataset`). Register with
 :func:`add_perception_parser`; :func:`run_perception` dispatches on the subcommand.

@@ -4,7 +4,7 @@ Runs the pipeline on every frame of the split (default ``test``) of a dataset fo
 segmentation (:class:`~gocfdr_des.perception.segnet.SegNet`) at the frame's resolution,
 back-projection of the predicted masks (``voxel_m`` = 5 mm), the scene-graph net on those
 clouds, edge points by the learned attention (top ``k``) and their B-spline contour. It
-writes ``accuracy.json`` in the form of the issue 11 contract:
+writes ``accuracy.json`` in the form of the perception contract:
 
 * ``segmentation``: mask IoU (:func:`~gocfdr_des.perception.metrics.instance_ious`) averaged
   over true instances (``mask_iou_mean``), by node kind and by node;

@@ -1,5 +1,5 @@
 """Measure the geometry stages on rendered frames: contour error against the true outlines
-and the time of back-projection (issue 11; figures for the model card and BENCHMARKS.md).
+and the time of back-projection (figures for the model card and BENCHMARKS.md).
 
 ``python -m gocfdr_des.perception.geometry_eval [--seeds N] [--resolution WxH]`` renders the
 initial state of each task for seeds ``0 .. N-1`` with the cell's ``rgbd`` camera (noisy

@@ -1,4 +1,4 @@
-"""Ground truth of a rendered frame, from the physics state (issue 11, perception contract).
+"""Ground truth of a rendered frame, from the physics state (perception contract).
 
 - nodes: the scene-graph nodes of :class:`~gocfdr_des.cosim.scene_graph.SceneGraphBuilder`
   (objects, robots, fixtures, human), instance id ``k`` for the ``k``-th;

@@ -1,4 +1,4 @@
-"""Accuracy measures of the perception networks (issue 11: mask IoU, relation P/R/F1).
+"""Accuracy measures of the perception networks (mask IoU, relation P/R/F1).
 
 * **Mask IoU** of a true instance: ``|T & P| / |T | P|`` between its true mask ``T`` and the
   mask ``P`` the segmentation gives its node name (empty if the node is not predicted: IoU

@@ -1,6 +1,6 @@
 """Training and evaluation examples of the perception networks from a rendered dataset.
 
-Reads the layout of ``gocfdr perception dataset`` (issue 11 contract: ``manifest.json``,
+Reads the layout of ``gocfdr perception dataset`` (contract: ``manifest.json``,
 ``frames/<id>.npz`` and ``frames/<id>.json``) and turns frames into
 
 * segmentation examples (:class:`SegExamples`): RGB and depth at the net's resolution and

@@ -219,7 +219,7 @@ def model_card(
     lines = [
         "# Perception networks: SegNet and SceneGraphNet",
         "",
-        "The learned stages of the paper's perception pipeline (Sec. III-B/C, issue 11):",
+        "The learned stages of the paper's perception pipeline (Sec. III-B/C):",
         "instance segmentation of RGB-D frames (`segnet.pt`, "
         "`gocfdr_des.perception.segnet`) and the 3D scene graph with per-point edge attention",
         "(`sgnet.pt`, `gocfdr_des.perception.sgnet`). Written, trained and evaluated in plain",

@@ -1,4 +1,4 @@
-"""Data types shared by the perception stages (issue 11 contract).
+"""Data types shared by the perception stages (the perception contract).
 
 Conventions: the camera frame is OpenCV's (x right, y down, z forward), in metres;
 ``cam_to_world`` maps homogeneous camera-frame points to the world frame. Node names are

@@ -1,4 +1,4 @@
-"""The ``cosim.camera:`` block: the calibrated RGB-D camera of the factory cells (issue 11).
+"""The ``cosim.camera:`` block: the calibrated RGB-D camera of the factory cells.
 
 An ideal pinhole camera with square pixels and the principal point at the image centre
 (MuJoCo renders exactly this model), given by its resolution and vertical field of view, plus

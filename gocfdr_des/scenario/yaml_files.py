@@ -1,4 +1,4 @@
-"""Reading one YAML file of gocfdr-des safely (issue 14, hostile input), each rule refused
+"""Reading one YAML file of gocfdr-des safely (hostile input), each rule refused
 with one message:
 
 - at most :data:`MAX_FILE_BYTES` (1 MiB) per file; the file must be readable and UTF-8

@@ -3,7 +3,7 @@
 # inference take the FDR model's time (fdr_frameworks.yaml) while the robot keeps moving;
 # recovery motions run in physics. Success: the task's own check (Sec. V-A) and no
 # robot-human contact. Task-level recovery plans on each framework's own representation
-# (GoC: 3D-SG + contours; spatial: keypoints; textual: text), issue 12 item 6.
+# (GoC: 3D-SG + contours; spatial: keypoints; textual: text).
 base: fdr_frameworks.yaml         # serving calibration: fdr_frameworks (calibrated, vLLM groups)
 name: cosim_task_level
 description: >-

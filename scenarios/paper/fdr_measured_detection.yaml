@@ -1,5 +1,5 @@
 # GoC's FDR time with its per-check detection and false-alarm probabilities taken from the
-# scene-graph network's measured relation counts (issue 11; models/perception/accuracy.json,
+# scene-graph network's measured relation counts (models/perception/accuracy.json,
 # test split of the 1500-frame rendered dataset) instead of the assumed
 # fdr.goc.detection_probability of fdr_frameworks. The check of each fault type watches one
 # relation (object_drop: grasped by; placement_noise: the task's place relation;

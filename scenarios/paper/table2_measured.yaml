@@ -1,5 +1,5 @@
 # Table II and B1/B2 of goc-fdr-paper.tex recomputed with MEASURED perception: stage costs
-# and payloads come from the real pipeline of gocfdr_des/perception (issue 11), not from the
+# and payloads come from the real pipeline of gocfdr_des/perception, not from the
 # paper's table. The channel, camera and schemes are those of table2_rgbd.yaml.
 #
 # - UE stage costs: scenarios/profiles/rtx2060_projected, the pipeline measured on this

@@ -1,4 +1,4 @@
-"""Hostile and extreme input (issue 14): each case ends with exit 2 and one short message
+"""Hostile and extreme input: each case ends with exit 2 and one short message
 naming the rule, without a traceback, through the CLI entry point.
 
 Every case is quick by design, not by a timer: the checks that refuse these inputs run at

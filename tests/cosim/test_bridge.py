@@ -1,4 +1,4 @@
-"""The co-simulation contract (issue 5): SimPy and MuJoCo advance together, frames sample
+"""The co-simulation contract: SimPy and MuJoCo advance together, frames sample
 the physics at their capture time, the robot moves until the stop arrives, recovery runs in
 physics, a slow framework lets a collision happen that a fast one avoids."""
 

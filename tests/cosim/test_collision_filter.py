@@ -1,4 +1,4 @@
-"""Collision filtering of the scenes: the excluded link pairs of one arm never touch (issue 10).
+"""Collision filtering of the scenes: the excluded link pairs of one arm never touch.
 
 :func:`gocfdr_des.cosim.physics.scenes.arm_self_collision_pairs` removes MuJoCo's collision
 tests between the links of one arm; the claim is that they never find a contact, so the

@@ -1,4 +1,4 @@
-"""The co-simulation's task-level detection rule (issue 13, deliverable 2): a drop shows on
+"""The co-simulation's task-level detection rule: a drop shows on
 the next processed frame (the ``grasped by`` triplet of the carried object disappears), a
 misplacement once its place step has completed. Both come from the scene graphs of the
 UE pipeline's captures; the verdict comes when the frame has been processed."""

@@ -1,4 +1,4 @@
-"""Baselines plan from their own information (issue 12, deliverable 6; paper Sec. III-B, V-B):
+"""Baselines plan from their own information (paper Sec. III-B, V-B):
 the spatial baseline's planner sees keypoints only, the textual one its text only, GoC the
 physics state; the same symbolic logic plans on each estimate."""
 

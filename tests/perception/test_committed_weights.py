@@ -1,4 +1,4 @@
-"""The committed perception weights reach their model card's accuracy (issue 11, item 5).
+"""The committed perception weights reach their model card's accuracy.
 
 ``models/perception/heldout/`` holds a few test frames of the training dataset at the
 SegNet's resolution; ``expected.json`` beside them is what ``gocfdr perception publish``

@@ -1,4 +1,4 @@
-"""The contours twin against the boxes twin on known shapes (issue 11, deliverable 4)."""
+"""The contours twin against the boxes twin on known shapes."""
 
 from __future__ import annotations
 

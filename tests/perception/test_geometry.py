@@ -1,4 +1,4 @@
-"""Closed-form checks of the non-learned perception stages (issue 11, deliverable 2)."""
+"""Closed-form checks of the non-learned perception stages."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""The perception networks: training, resume, equivariance, metrics (issue 11, deliverable 5)."""
+"""The perception networks: training, resume, equivariance, metrics."""
 
 from __future__ import annotations
 

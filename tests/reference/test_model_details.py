@@ -1,4 +1,4 @@
-"""Model details pinned against their closed forms or documented rules (issue #15).
+"""Model details pinned against their closed forms or documented rules.
 
 Each test names the rule and where it comes from; the expected values are computed here
 from that rule, never from the simulator's own output.

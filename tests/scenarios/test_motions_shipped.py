@@ -1,5 +1,5 @@
 """The recovery-motion files the FDR scenarios read are what the committed co-simulation
-reports measured (issue 13): re-exporting them from reports/paper/cosim_* gives the shipped
+reports measured: re-exporting them from reports/paper/cosim_* gives the shipped
 copies byte for byte, and every point of fdr_frameworks resamples them."""
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""Measured recovery motions (issue 13, deliverable 1): the co-simulation's execution stage
+"""Measured recovery motions: the co-simulation's execution stage
 rows become empirical t_exe files, an index names them, and the FDR DES resamples them for
 the keys the index lists; the reconciliation's category sums and causes."""
 

@@ -145,7 +145,7 @@ cpu-epyc-7763:
     all-core boost is higher (unverified). 256 GiB memory is an assumption.
 
 # ---------------------------------------------------------------------------------------
-# Vision side (issue 11): rows for the perception roofline (gocfdr_des/perception/
+# Vision side: rows for the perception roofline (gocfdr_des/perception/
 # roofline.py). peak_flops_fp32 is the FP32 vector rate the eager-torch pipeline runs at;
 # peak_flops_bf16 keeps its meaning above (16-bit tensor rate). op_overhead_s is the fixed
 # cost of dispatching one operator. GPU_LAUNCH: a CUDA kernel launch costs "a few

@@ -193,7 +193,7 @@ def arm_self_collision_pairs() -> tuple[tuple[str, str], ...]:
     each other, so their bounding boxes overlap at every step and MuJoCo's narrow phase tests
     them all; the arms' motions never fold a link onto another one of the same arm, so the
     tests never find a contact (checked on every shipped episode, see reports/BENCHMARKS.md,
-    "Issue 10, co-simulation step"), and excluding them leaves the physics bit for bit the
+    the co-simulation step), and excluding them leaves the physics bit for bit the
     same.
     """
     chain = ARM_COLLISION_BODIES[:6]

@@ -206,7 +206,7 @@ def ordered_media(
 
 
 def twin_comparison_line(episodes: pd.DataFrame) -> str:
-    """How often the contours twin's verdict differed from the boxes twin's (issue 11)."""
+    """How often the contours twin's verdict differed from the boxes twin's."""
     checks = int(episodes["twin_verifications"].fillna(0).sum())
     differ = int(episodes["twin_disagreements"].fillna(0).sum())
     missing = int(episodes["twin_missing_bodies"].fillna(0).sum())
