@@ -15,7 +15,7 @@ EDITABLE = $(BIN)/python -m pip install --quiet --no-deps --no-build-isolation -
 PAPER_SCENARIOS := $(wildcard scenarios/paper/*.yaml)
 EXAMPLE_SCENARIOS := $(wildcard scenarios/examples/*.yaml)
 
-.PHONY: setup reports refresh-reports test repro-check lint lock bench clean profiles \
+.PHONY: setup reports refresh-reports test repro-check lint lock docs bench clean profiles \
 	projection-table
 
 $(BASE_STAMP): pyproject.toml requirements/base.txt requirements/build.txt
@@ -77,12 +77,19 @@ projection-table: $(BASE_STAMP)
 		--compare $(PROFILES)/jetson_orin_projected
 
 lint: $(STAMP)
-	$(BIN)/ruff check gocfdr_des tests
+	$(BIN)/ruff check gocfdr_des tests docs/hooks
 	$(BIN)/ruff format --check gocfdr_des tests
 
 test: $(STAMP)
-	$(BIN)/ruff check gocfdr_des tests
+	$(BIN)/ruff check gocfdr_des tests docs/hooks
+	$(MKDOCS)
 	MPLBACKEND=Agg $(BIN)/python -m pytest
+
+# The documentation site (docs/ -> out/site/), strict: a warning fails the build
+MKDOCS = NO_MKDOCS_2_WARNING=1 $(BIN)/mkdocs build --quiet
+docs: $(STAMP)
+	$(MKDOCS)
+	@echo "site written to out/site/index.html"
 
 bench: $(STAMP)
 	$(BIN)/gocfdr bench

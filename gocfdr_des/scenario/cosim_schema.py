@@ -1,4 +1,4 @@
-"""The ``cosim:`` section: run each FDR point as MuJoCo co-simulated episodes (issue 5).
+"""The ``cosim:`` section: run each FDR point as MuJoCo co-simulated episodes.
 
 With it, every run of a point is one episode of ``fdr.task`` in physics under
 ``fdr.framework``: a fault drawn from ``faults`` at a time drawn from ``fault_window``, the
@@ -85,7 +85,7 @@ class RenderConfig(StrictModel):
 
 
 class TwinConfig(StrictModel):
-    """The digital twin's geometry (issue 11): exact boxes, or contour prisms from the scene
+    """The digital twin's geometry: exact boxes, or contour prisms from the scene
     camera's depth (see :mod:`gocfdr_des.cosim.contour_twin`)."""
 
     geometry: Literal["boxes", "contours"] = Field(
@@ -100,6 +100,9 @@ class TwinConfig(StrictModel):
 
 
 class CosimConfig(StrictModel):
+    """Run each FDR point as MuJoCo episodes on the SimPy clock: the faults drawn, the
+    episodes, rendering and the twin's geometry."""
+
     faults: list[FaultType] = Field(
         min_length=1, description="required; fault types, one per run, drawn uniformly"
     )
@@ -122,7 +125,7 @@ class CosimConfig(StrictModel):
     )
     render: RenderConfig = RenderConfig()
     camera: RgbdCameraConfig | None = Field(
-        None, description="the cells' RGB-D camera (issue 11 perception); none: not used"
+        None, description="the cells' RGB-D camera (perception); none: not used"
     )
     scene_graph: SceneGraphSourceConfig | None = Field(
         None,

@@ -214,7 +214,7 @@ class SceneGraphSourceConfig(StrictModel):
         alias="rate",
         gt=0,
         description="pipeline: runs per simulated second, at most (one 640x480 run costs "
-        "3-8 s of wall time on the 2-core CPU it was measured on: README)",
+        "3-8 s of wall time on the 2-core CPU it was measured on: docs/perception.md)",
     )
     weights: str | None = Field(
         None,

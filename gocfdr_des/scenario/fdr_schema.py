@@ -270,6 +270,9 @@ class CommandsConfig(StrictModel):
 
 
 class FdrConfig(StrictModel):
+    """Fault detection and recovery (Sec. III-E): the framework, task and fault of a point,
+    the detection checks, the language-model serving and the recovery protocol."""
+
     framework: FrameworkId = "goc"
     variant: str = Field("", description="a label for ablation settings, copied to outputs")
     task: str = Field(description="required; the task of this point, a key of tasks")

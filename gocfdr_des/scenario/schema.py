@@ -266,7 +266,7 @@ class PlacementConfig(StrictModel):
 
 
 class CellConfig(StrictModel):
-    """A factory cell: N UEs sharing the uplink and the edge server (issue: cells)."""
+    """A factory cell: N UEs sharing the uplink and the edge server ."""
 
     ues: int = Field(1, ge=1, description="UEs in the cell; at most 10,000 unless --no-limits")
     distances_m: list[LengthM] | None = Field(None, alias="distances")
@@ -308,6 +308,9 @@ class ReplicationsConfig(StrictModel):
 
 
 class StatisticsConfig(StrictModel):
+    """The summary statistics: the latency deadline, the quantiles and the confidence level
+    of every interval."""
+
     deadline_s: DurationS = Field(0.2, alias="deadline", gt=0)
     quantiles: list[float] = Field(
         default_factory=lambda: [0.05, 0.5, 0.9, 0.95, 0.99],
@@ -354,6 +357,9 @@ class ThresholdsConfig(StrictModel):
 
 
 class ReportConfig(StrictModel):
+    """What the report draws and compares: the analytic curves' range, published reference
+    values, the trace and the bootstrap resamples."""
+
     curve_min_hz: FrequencyHz | None = Field(None, alias="curve_min", gt=0)
     curve_max_hz: FrequencyHz | None = Field(None, alias="curve_max", gt=0)
     curve_points: int = Field(
@@ -407,15 +413,19 @@ class ScenarioSpec(StrictModel):
     name: str = Field(
         pattern=r"^[A-Za-z0-9_.-]+$", description="required; letters, digits, '_', '.', '-'"
     )
-    description: str = ""
-    seed: int = Field(0, ge=0)
+    description: str = Field("", description="free text, copied into the report")
+    seed: int = Field(0, ge=0, description="root of every random stream (SeedSequence)")
     channel: ChannelConfig = Field(description="required; the radio links (Sec. III-D)")
     camera: CameraConfig = Field(description="required; the UE's RGB-D camera")
     hardware: HardwareConfig = Field(description="required; UE and edge compute devices")
     representations: RepresentationsConfig = Field(
         description="required; sizes of the uplinked representations"
     )
-    schemes: list[SchemeId] = Field(default_factory=lambda: list(SCHEME_IDS), min_length=1)
+    schemes: list[SchemeId] = Field(
+        default_factory=lambda: list(SCHEME_IDS),
+        min_length=1,
+        description="detection schemes to simulate (default: local_task, local_motion, edge)",
+    )
     simulation: SimulationConfig = SimulationConfig()
     cell: CellConfig = CellConfig()
     replications: ReplicationsConfig = ReplicationsConfig()

@@ -176,17 +176,38 @@ def test_report_on_an_incomplete_directory(tmp_path, capsys) -> None:
     assert "missing summary.csv" in err and "Traceback" not in err
 
 
-def test_the_readme_minimal_scenario_validates_and_runs(tmp_path) -> None:
-    """The README's minimal scenario is the smallest file that runs: keep the two in step."""
+def test_the_docs_minimal_scenario_validates_and_runs(tmp_path) -> None:
+    """The scenarios page's minimal scenario is the smallest file that runs: keep the two in
+    step."""
     import re
 
     from helpers import REPO
 
-    readme = (REPO / "README.md").read_text()
-    block = re.search(r"```yaml\n(name: minimal\n.*?)```", readme, flags=re.S)
-    assert block is not None, "the README's minimal scenario block is missing"
+    page = (REPO / "docs" / "scenarios.md").read_text()
+    block = re.search(r"```yaml\n(name: minimal\n.*?)```", page, flags=re.S)
+    assert block is not None, "the scenarios page's minimal scenario block is missing"
     path = tmp_path / "minimal.yaml"
     path.write_text(block.group(1))
     assert main(["validate", str(path)]) == 0
     assert main(["run", str(path), "--out", str(tmp_path / "out"), "--quiet"]) == 0
     assert (tmp_path / "out" / "report.md").is_file()
+
+
+def test_the_readme_first_run_validates_and_runs_from_the_repository_root(tmp_path) -> None:
+    """The README's first scenario, saved where it says (its profile paths are relative to
+    the repository root), validates, runs its sweep and writes B1/B2."""
+    import json
+    import re
+
+    from helpers import REPO
+
+    readme = (REPO / "README.md").read_text()
+    block = re.search(r"```yaml\n# my_first.yaml[^\n]*\n(.*?)```", readme, flags=re.S)
+    assert block is not None, "the README's first scenario block is missing"
+    (tmp_path / "scenarios").symlink_to(REPO / "scenarios")  # as in the repository root
+    path = tmp_path / "my_first.yaml"
+    path.write_text(block.group(1))
+    assert main(["validate", str(path)]) == 0
+    assert main(["run", str(path), "--out", str(tmp_path / "out"), "--quiet"]) == 0
+    thresholds = json.loads((tmp_path / "out" / "thresholds.json").read_text())
+    assert thresholds["B1_hz"] < thresholds["B2_hz"]
