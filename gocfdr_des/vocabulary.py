@@ -153,3 +153,9 @@ def recovery_information_source(framework: str, information: str) -> str:
 
 RECOVERY_PRIORITY = 0
 CHECK_PRIORITY = 1
+
+
+Relation = Literal["grasped by", "inside", "standing on", "touching", "next to"]
+RELATIONS: tuple[Relation, ...] = ("grasped by", "inside", "standing on", "touching", "next to")
+"""The undirected spatial relations of a 3D scene graph (Sec. III-C), strongest first (one
+relation per node pair)."""

@@ -79,9 +79,9 @@ def bare_physics(task: str, seed: int) -> BarePhysics:
     graph (model build excluded); MuJoCo times each stage of its step meanwhile."""
     import mujoco
 
-    from gocfdr_des.cosim.runner import PlanRunner
-    from gocfdr_des.cosim.task.initial_state import make_world
-    from gocfdr_des.cosim.task.plans import nominal_plan
+    from gocfdr_des.world.runner import PlanRunner
+    from gocfdr_des.world.task.initial_state import make_world
+    from gocfdr_des.world.task.plans import nominal_plan
 
     world = make_world(task, seed)
     runner = PlanRunner(world, nominal_plan(world, task))
@@ -183,8 +183,8 @@ def twin_benchmark(repeats: int = 50) -> str:
     import mujoco
     import numpy as np
 
-    from gocfdr_des.cosim.task.initial_state import make_world
     from gocfdr_des.cosim.twin import DEFAULT_OBSTACLES, DigitalTwin, relevant_bodies
+    from gocfdr_des.world.task.initial_state import make_world
 
     world = make_world("workpiece_sorting", 0)
     body, _ = world.human_pose_m()

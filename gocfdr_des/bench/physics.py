@@ -13,11 +13,11 @@ import time
 from dataclasses import dataclass
 
 from gocfdr_des.cosim.episode import DEFAULT_SG_RATE_HZ, DetectorHook
-from gocfdr_des.cosim.runner import PlanRunner
-from gocfdr_des.cosim.scene_graph import SceneGraphBuilder
-from gocfdr_des.cosim.task.initial_state import make_world
-from gocfdr_des.cosim.task.plans import nominal_plan
-from gocfdr_des.cosim.task.specs import TASK_NAMES
+from gocfdr_des.world.runner import PlanRunner
+from gocfdr_des.world.scene_graph import SceneGraphBuilder
+from gocfdr_des.world.task.initial_state import make_world
+from gocfdr_des.world.task.plans import nominal_plan
+from gocfdr_des.world.task.specs import TASK_NAMES
 
 __all__ = ["RealTimeFactor", "measure_real_time_factor"]
 

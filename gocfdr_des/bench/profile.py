@@ -40,7 +40,7 @@ def _cell() -> Callable[[], object]:
 
 def _cosim() -> Callable[[], object]:
     from gocfdr_des.cosim.bridge import CosimEpisode, EpisodeConfig
-    from gocfdr_des.studies.cosim.point import episode_draws, framework_plan_for
+    from gocfdr_des.cosim.point_draws import episode_draws, framework_plan_for
 
     scenario = load_scenario(
         shipped_scenario("paper/cosim_task_level.yaml"), ["replications.count=1"]

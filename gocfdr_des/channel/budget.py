@@ -10,13 +10,10 @@ from __future__ import annotations
 
 import math
 from dataclasses import asdict, dataclass, field
-from typing import TYPE_CHECKING
+from typing import Protocol
 
 from gocfdr_des.channel.fading import NakagamiPowerGain
 from gocfdr_des.channel.pathloss import path_loss_db
-
-if TYPE_CHECKING:
-    from gocfdr_des.scenario.schema import LinkConfig
 
 BITS_PER_BYTE = 8
 
@@ -131,7 +128,29 @@ class LinkBudget:
         )
 
 
-def link_budget(config: LinkConfig) -> LinkBudget:
+class FadingSettings(Protocol):
+    """Nakagami-m shape and spread of a link (Sec. III-D)."""
+
+    m: float
+    omega: float
+
+
+class LinkSettings(Protocol):
+    """What :func:`link_budget` reads of a link: the scenario's ``channel.uplink`` or
+    ``channel.downlink`` section (``scenario.schema.LinkConfig``) has these fields; the
+    channel models sit below the scenario schema and do not import it."""
+
+    carrier_hz: float
+    distance_m: float
+    tx_power_dbm: float
+    path_loss: str
+    noise_psd_dbm_per_hz: float
+    noise_figure_db: float
+    fading: FadingSettings
+    check_validity: bool
+
+
+def link_budget(config: LinkSettings) -> LinkBudget:
     """The :class:`LinkBudget` of a validated scenario link section (``channel.uplink`` or
     ``channel.downlink``)."""
     return LinkBudget(

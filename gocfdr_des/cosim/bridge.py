@@ -43,22 +43,11 @@ import simpy
 from gocfdr_des.cosim.coupled_runner import CoupledRunner
 from gocfdr_des.cosim.detection import Detection, detect_motion_fault, detect_task_fault
 from gocfdr_des.cosim.episode_config import EpisodeConfig
-from gocfdr_des.cosim.faults import Fault as PhysicsFault
-from gocfdr_des.cosim.faults import make_fault
 from gocfdr_des.cosim.media import EpisodeRecorder
-from gocfdr_des.cosim.physics.geometry import body_collision_geoms
-from gocfdr_des.cosim.physics.scenes import HUMAN_BODY, HUMAN_HAND_BODY
-from gocfdr_des.cosim.physics.world import TimestepContractError, World
 from gocfdr_des.cosim.physics_recovery import PhysicsRecovery
 from gocfdr_des.cosim.pipeline_graph import PipelineSceneGraphBuilder, cached_pipeline
 from gocfdr_des.cosim.planners.context import Proposal, RecoveryContext
-from gocfdr_des.cosim.scene_graph import SceneGraphBuilder
-from gocfdr_des.cosim.task.initial_state import randomise_initial_state
-from gocfdr_des.cosim.task.plans import PlanStep, nominal_plan
-from gocfdr_des.cosim.task.specs import task_spec
-from gocfdr_des.cosim.task.success import check_success
 from gocfdr_des.cosim.timeline import CosimResult, EpisodeTimeline
-from gocfdr_des.cosim.triplets import Triplet, caption_of
 from gocfdr_des.errors import ScenarioError
 from gocfdr_des.frameworks.plan import FrameworkPlan
 from gocfdr_des.frameworks.serving import CallCost
@@ -69,6 +58,17 @@ from gocfdr_des.sim.recovery import Attempt, RecoveryProtocol, execution_record
 from gocfdr_des.sim.ue import CameraTiming
 from gocfdr_des.sim.wiring import UEStreams, camera_phase_s, wire_network
 from gocfdr_des.vocabulary import CHECK_PRIORITY, FAULT_LEVEL
+from gocfdr_des.world.faults import Fault as PhysicsFault
+from gocfdr_des.world.faults import make_fault
+from gocfdr_des.world.geometry import body_collision_geoms
+from gocfdr_des.world.scene_graph import SceneGraphBuilder
+from gocfdr_des.world.scenes import HUMAN_BODY, HUMAN_HAND_BODY
+from gocfdr_des.world.task.initial_state import randomise_initial_state
+from gocfdr_des.world.task.plans import PlanStep, nominal_plan
+from gocfdr_des.world.task.specs import task_spec
+from gocfdr_des.world.task.success import check_success
+from gocfdr_des.world.triplets import Triplet, caption_of
+from gocfdr_des.world.world import TimestepContractError, World
 
 if TYPE_CHECKING:
     pass

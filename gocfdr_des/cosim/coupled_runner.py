@@ -6,12 +6,12 @@ from __future__ import annotations
 from collections.abc import Sequence
 from typing import TYPE_CHECKING
 
-from gocfdr_des.cosim.physics.control import Place
 from gocfdr_des.cosim.planners.context import Proposal
-from gocfdr_des.cosim.runner import EpisodeHook, PlanRunner, Process, SimPyClock
-from gocfdr_des.cosim.task.plans import PlanStep
-from gocfdr_des.cosim.task.success import SETTLE_S
-from gocfdr_des.cosim.triplets import Triplet
+from gocfdr_des.world.control import Place
+from gocfdr_des.world.runner import EpisodeHook, PlanRunner, Process, SimPyClock
+from gocfdr_des.world.task.plans import PlanStep
+from gocfdr_des.world.task.success import SETTLE_S
+from gocfdr_des.world.triplets import Triplet
 
 if TYPE_CHECKING:
     from gocfdr_des.cosim.bridge import CosimEpisode

@@ -15,8 +15,8 @@ from collections.abc import Iterable
 from dataclasses import dataclass
 from typing import Literal
 
-from gocfdr_des.cosim.scene_graph import SceneGraph
-from gocfdr_des.cosim.triplets import Triplet
+from gocfdr_des.world.scene_graph import SceneGraph
+from gocfdr_des.world.triplets import Triplet
 
 __all__ = [
     "PROXIMITY_RELATIONS",

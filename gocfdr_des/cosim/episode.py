@@ -17,14 +17,14 @@ from typing import Any
 import numpy as np
 
 from gocfdr_des.cosim.detection import Detection, detect_motion_fault, detect_task_fault
-from gocfdr_des.cosim.faults import Fault, FaultEvent
-from gocfdr_des.cosim.physics.world import World
-from gocfdr_des.cosim.runner import EpisodeHook, PlanRunner, StepRecord
-from gocfdr_des.cosim.scene_graph import PerceptionNoise, SceneGraph, SceneGraphBuilder
-from gocfdr_des.cosim.task.initial_state import make_world
-from gocfdr_des.cosim.task.plans import nominal_plan
-from gocfdr_des.cosim.task.success import SETTLE_S, check_success
-from gocfdr_des.cosim.triplets import caption_of
+from gocfdr_des.world.faults import Fault, FaultEvent
+from gocfdr_des.world.runner import EpisodeHook, PlanRunner, StepRecord
+from gocfdr_des.world.scene_graph import PerceptionNoise, SceneGraph, SceneGraphBuilder
+from gocfdr_des.world.task.initial_state import make_world
+from gocfdr_des.world.task.plans import nominal_plan
+from gocfdr_des.world.task.success import SETTLE_S, check_success
+from gocfdr_des.world.triplets import caption_of
+from gocfdr_des.world.world import World
 
 __all__ = ["DEFAULT_SG_RATE_HZ", "DetectorHook", "EpisodeResult", "run_episode", "run_nominal"]
 
@@ -39,7 +39,7 @@ class EpisodeResult:
     Attributes:
         task, seed: What was run.
         success: Task success after settling (see
-            :func:`~gocfdr_des.cosim.task.success.check_success`).
+            :func:`~gocfdr_des.world.task.success.check_success`).
         reasons: Why the success check failed (empty on success).
         sim_time_s: Simulated time at the end.
         wall_s: Wall-clock time of the run.

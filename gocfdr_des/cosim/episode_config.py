@@ -7,11 +7,11 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
-from gocfdr_des.cosim.scene_graph import PerceptionNoise
 from gocfdr_des.errors import ScenarioError
 from gocfdr_des.scenario.cosim_schema import TwinConfig
 from gocfdr_des.scenario.detection_schema import SceneGraphSourceConfig
 from gocfdr_des.scenario.schema import ScenarioSpec
+from gocfdr_des.world.scene_graph import PerceptionNoise
 
 if TYPE_CHECKING:
     from gocfdr_des.scenario.perception_schema import RgbdCameraConfig

@@ -10,7 +10,7 @@ import mujoco
 import numpy as np
 from PIL import Image, ImageDraw
 
-from gocfdr_des.cosim.physics.world import World
+from gocfdr_des.world.world import World
 
 GIF_MARGIN_S = 1.5
 """The GIF starts this long before the fault and ends this long after the recovery."""

@@ -23,7 +23,6 @@ import numpy as np
 import simpy
 
 from gocfdr_des.cosim.contour_twin import ContourSource, TwinComparison
-from gocfdr_des.cosim.physics.scenes import HUMAN_BODY, HUMAN_HAND_BODY
 from gocfdr_des.cosim.planners.context import (
     Proposal,
     RecoveryContext,
@@ -36,6 +35,7 @@ from gocfdr_des.cosim.planners.waypoint import WaypointReplanner
 from gocfdr_des.cosim.twin import DigitalTwin
 from gocfdr_des.cosim.twin import Verdict as TwinVerdict
 from gocfdr_des.sim.recovery import Attempt, RecoveryProtocol, Verdict
+from gocfdr_des.world.scenes import HUMAN_BODY, HUMAN_HAND_BODY
 
 if TYPE_CHECKING:
     from gocfdr_des.cosim.bridge import CosimEpisode

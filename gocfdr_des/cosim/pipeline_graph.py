@@ -1,8 +1,8 @@
 """Scene graphs from the real perception pipeline on rendered frames (paper Sec.
-III-B/C), in place of the physics scene graph of :mod:`gocfdr_des.cosim.scene_graph`.
+III-B/C), in place of the physics scene graph of :mod:`gocfdr_des.world.scene_graph`.
 
 :class:`PipelineSceneGraphBuilder` has the interface the co-simulation's detectors consume
-(:meth:`compute` returns a :class:`~gocfdr_des.cosim.scene_graph.SceneGraph` of the world's
+(:meth:`compute` returns a :class:`~gocfdr_des.world.scene_graph.SceneGraph` of the world's
 current state; ``world``, ``nodes`` and ``noise`` as :class:`SceneGraphBuilder` has them).
 Each run renders the cell's ``rgbd`` camera (:class:`~gocfdr_des.perception.camera.RgbdCamera`:
 RGB, depth with the stated noise model), runs :class:`~gocfdr_des.perception.pipeline
@@ -27,9 +27,9 @@ from typing import TYPE_CHECKING, Protocol
 
 import numpy as np
 
-from gocfdr_des.cosim.physics.world import World
-from gocfdr_des.cosim.scene_graph import SceneGraph, SceneGraphBuilder
-from gocfdr_des.cosim.triplets import RELATIONS, Triplet
+from gocfdr_des.world.scene_graph import SceneGraph, SceneGraphBuilder
+from gocfdr_des.world.triplets import RELATIONS, Triplet
+from gocfdr_des.world.world import World
 
 if TYPE_CHECKING:
     from gocfdr_des.perception.pipeline import FrameResult

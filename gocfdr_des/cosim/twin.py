@@ -25,10 +25,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from gocfdr_des.cosim.physics.geometry import body_aabb_m, body_collision_geoms, geom_aabbs_m
-from gocfdr_des.cosim.physics.scenes import HUMAN_BODY, HUMAN_HAND_BODY
-from gocfdr_des.cosim.physics.world import World
-from gocfdr_des.cosim.task.predicates import support_top_z_m
+from gocfdr_des.world.geometry import body_aabb_m, body_collision_geoms, geom_aabbs_m
+from gocfdr_des.world.scenes import HUMAN_BODY, HUMAN_HAND_BODY
+from gocfdr_des.world.task.predicates import support_top_z_m
+from gocfdr_des.world.world import World
 
 __all__ = [
     "DEFAULT_OBSTACLES",

@@ -23,17 +23,17 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 # isort: off
-import gocfdr_des.cosim  # noqa: F401  (sets MUJOCO_GL=egl before mujoco is imported)
+import gocfdr_des.world  # noqa: F401  (sets MUJOCO_GL=egl before mujoco is imported)
 import mujoco
 
 # isort: on
 import numpy as np
 
-from gocfdr_des.cosim.physics.scenes import HUMAN_BODY, HUMAN_HAND_BODY
-from gocfdr_des.cosim.physics.world import World
 from gocfdr_des.perception.depth_noise import DepthNoiseModel
 from gocfdr_des.perception.types import CameraIntrinsics, RgbdFrame
 from gocfdr_des.scenario.perception_schema import RgbdCameraConfig
+from gocfdr_des.world.scenes import HUMAN_BODY, HUMAN_HAND_BODY
+from gocfdr_des.world.world import World
 
 __all__ = [
     "RGBD_CAMERA",

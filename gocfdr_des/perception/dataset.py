@@ -3,7 +3,7 @@
 Scene ``s`` of a dataset runs task ``TASK_NAMES[s % 3]`` with frame fault
 ``FRAME_FAULTS[s % 5]`` (every 5 scenes cover each fault, every 15 each task x fault pair).
 Its world
-starts from the co-simulation's seeded initial state (:func:`~gocfdr_des.cosim.task.make_world`)
+starts from the co-simulation's seeded initial state (:func:`~gocfdr_des.world.task.make_world`)
 with each object's pose further jittered by :data:`POSE_JITTER_XY_M` and
 :data:`POSE_JITTER_YAW_RAD`, then runs the nominal plan with the fault injected (no
 detection, nothing stops it) while :class:`_Capture` renders frames at seeded random times:
@@ -34,13 +34,6 @@ import mujoco
 import numpy as np
 from tqdm import tqdm
 
-from gocfdr_des.cosim.physics.world import UnstablePhysicsError, World
-from gocfdr_des.cosim.runner import EpisodeHook, PlanRunner
-from gocfdr_des.cosim.scene_graph import SceneGraphBuilder
-from gocfdr_des.cosim.task.initial_state import make_world
-from gocfdr_des.cosim.task.plans import nominal_plan
-from gocfdr_des.cosim.task.specs import TASK_NAMES
-from gocfdr_des.cosim.triplets import RELATIONS
 from gocfdr_des.perception.camera import RgbdCamera
 from gocfdr_des.perception.fault_states import FRAME_FAULTS, FaultState, FrameFault
 from gocfdr_des.perception.frame_io import write_json, write_npz
@@ -48,6 +41,13 @@ from gocfdr_des.perception.ground_truth import body_outline, node_records, relat
 from gocfdr_des.perception.types import CameraIntrinsics
 from gocfdr_des.rng import stream
 from gocfdr_des.scenario.perception_schema import RgbdCameraConfig
+from gocfdr_des.vocabulary import RELATIONS
+from gocfdr_des.world.runner import EpisodeHook, PlanRunner
+from gocfdr_des.world.scene_graph import SceneGraphBuilder
+from gocfdr_des.world.task.initial_state import make_world
+from gocfdr_des.world.task.plans import nominal_plan
+from gocfdr_des.world.task.specs import TASK_NAMES
+from gocfdr_des.world.world import UnstablePhysicsError, World
 
 __all__ = [
     "FAULT_AT_S",

@@ -1,7 +1,7 @@
 """``gocfdr perception detection``: the per-check detection and false-alarm probabilities an
 ``accuracy.json`` gives, per task and fault type (what ``fdr.detection.from_accuracy`` and
 ``cosim.perception_noise.from_accuracy`` will use; formulas in
-:mod:`gocfdr_des.perception.accuracy`)."""
+:mod:`gocfdr_des.scenario.relation_accuracy`)."""
 
 from __future__ import annotations
 
@@ -14,9 +14,9 @@ __all__ = ["DETECTION_COMMANDS", "add_detection_parser", "detection_rows", "dete
 def detection_rows(path: str, *, by_fault: bool = True) -> list[dict[str, Any]]:
     """One row per (task, fault type) of the co-simulation's tasks: the watched relation,
     its check and both probabilities with their Wilson intervals."""
-    from gocfdr_des.cosim.task.specs import TASK_NAMES
-    from gocfdr_des.perception.accuracy import read_accuracy, watched_relation
+    from gocfdr_des.scenario.relation_accuracy import read_accuracy, watched_relation
     from gocfdr_des.vocabulary import FAULT_TYPES
+    from gocfdr_des.world.task.specs import TASK_NAMES
 
     accuracy = read_accuracy(path)
     rows = []

@@ -2,10 +2,10 @@
 has no fault for: a knocked-over object.
 
 Frame labels (``fault`` of a frame's JSON): ``none``; ``dropped`` (an
-:class:`~gocfdr_des.cosim.faults.ObjectDrop` released the grasp); ``misplaced`` (the place
-motion offset by :class:`~gocfdr_des.cosim.faults.PlacementNoise` has released the object);
+:class:`~gocfdr_des.world.faults.ObjectDrop` released the grasp); ``misplaced`` (the place
+motion offset by :class:`~gocfdr_des.world.faults.PlacementNoise` has released the object);
 ``knocked_over`` (:class:`KnockOver` tipped an object onto its side); ``human_near`` (an
-:class:`~gocfdr_des.cosim.faults.ExternalDisturbance` human is away from its home pose: from
+:class:`~gocfdr_des.world.faults.ExternalDisturbance` human is away from its home pose: from
 the moment it starts walking up, through the hand's dwell at the table, until it is back).
 """
 
@@ -18,10 +18,10 @@ from typing import Literal
 import mujoco
 import numpy as np
 
-from gocfdr_des.cosim.faults import HUMAN_WALK_S, Fault, make_fault
-from gocfdr_des.cosim.physics.control import Pick, Place
-from gocfdr_des.cosim.physics.geometry import body_aabb_m, body_collision_geoms
-from gocfdr_des.cosim.runner import EpisodeHook, PlanRunner
+from gocfdr_des.world.control import Pick, Place
+from gocfdr_des.world.faults import HUMAN_WALK_S, Fault, make_fault
+from gocfdr_des.world.geometry import body_aabb_m, body_collision_geoms
+from gocfdr_des.world.runner import EpisodeHook, PlanRunner
 
 __all__ = [
     "FRAME_FAULTS",

@@ -21,7 +21,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from gocfdr_des.cosim.physics.scenes import HUMAN_BODY, SCENE_NAMES
 from gocfdr_des.perception.backproject import back_project
 from gocfdr_des.perception.cli import parse_resolution
 from gocfdr_des.perception.contour import (
@@ -33,6 +32,7 @@ from gocfdr_des.perception.edge_points import select_edge_points
 from gocfdr_des.perception.representations import frame_representation_bytes
 from gocfdr_des.perception.types import InstanceMasks
 from gocfdr_des.rng import stream
+from gocfdr_des.world.scenes import HUMAN_BODY, SCENE_NAMES
 
 __all__ = ["ObjectContourError", "evaluate", "main"]
 
@@ -52,11 +52,11 @@ def evaluate(
 ) -> tuple[list[ObjectContourError], list[float], list[dict[str, object]]]:
     """Contour errors of every visible object, the back-projection times (s) and the
     representation bytes of every frame."""
-    from gocfdr_des.cosim.scene_graph import SceneGraphBuilder
-    from gocfdr_des.cosim.task.initial_state import make_world
     from gocfdr_des.perception.camera import RgbdCamera
     from gocfdr_des.perception.ground_truth import body_outline
     from gocfdr_des.scenario.perception_schema import RgbdCameraConfig
+    from gocfdr_des.world.scene_graph import SceneGraphBuilder
+    from gocfdr_des.world.task.initial_state import make_world
 
     config = RgbdCameraConfig(width=width_px, height=height_px)
     errors: list[ObjectContourError] = []

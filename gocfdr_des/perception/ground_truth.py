@@ -1,6 +1,6 @@
 """Ground truth of a rendered frame, from the physics state (perception contract).
 
-- nodes: the scene-graph nodes of :class:`~gocfdr_des.cosim.scene_graph.SceneGraphBuilder`
+- nodes: the scene-graph nodes of :class:`~gocfdr_des.world.scene_graph.SceneGraphBuilder`
   (objects, robots, fixtures, human), instance id ``k`` for the ``k``-th;
 - relations: the builder's exact graph (no :class:`PerceptionNoise`), with node names in
   place of captions;
@@ -18,8 +18,8 @@ import mujoco
 import numpy as np
 from scipy.spatial import ConvexHull
 
-from gocfdr_des.cosim.physics.world import World
-from gocfdr_des.cosim.scene_graph import SceneGraph, SceneGraphBuilder
+from gocfdr_des.world.scene_graph import SceneGraph, SceneGraphBuilder
+from gocfdr_des.world.world import World
 
 __all__ = [
     "CIRCLE_POINTS",

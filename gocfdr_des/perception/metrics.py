@@ -17,7 +17,7 @@ from collections.abc import Iterable, Sequence
 
 import numpy as np
 
-from gocfdr_des.cosim.triplets import RELATIONS
+from gocfdr_des.vocabulary import RELATIONS
 
 __all__ = [
     "RelationCounts",

@@ -18,7 +18,7 @@ per-point attention. This module is that network, small enough to train on a CPU
   subject, a new edge feature and a message to the object; a node averages the messages of
   all its edges (mean aggregation) and adds an MLP of it to its feature (residual);
 * **edge classifier**: an MLP of the final edge feature into the five relations of
-  :data:`gocfdr_des.cosim.triplets.RELATIONS` plus ``none`` (class 0);
+  :data:`gocfdr_des.world.triplets.RELATIONS` plus ``none`` (class 0);
 * **per-point attention head**: an MLP of each point's encoder feature and its node's final
   feature gives one logit per point; its sigmoid is the edge-point score that
   ``select_edge_points`` ranks (trained on points near the object's true outline).
@@ -36,9 +36,9 @@ import numpy as np
 import torch
 from torch import nn
 
-from gocfdr_des.cosim.triplets import RELATIONS
 from gocfdr_des.perception.types import ObjectCloud
 from gocfdr_des.rng import seed_sequence
+from gocfdr_des.vocabulary import RELATIONS
 
 __all__ = [
     "EDGE_FEATURES",
@@ -58,7 +58,7 @@ __all__ = [
 ]
 
 NODE_KINDS: tuple[str, ...] = ("object", "robot", "container", "support", "human")
-"""Node kinds of :class:`gocfdr_des.cosim.scene_graph.Node` (one-hot input of a node)."""
+"""Node kinds of :class:`gocfdr_des.world.scene_graph.Node` (one-hot input of a node)."""
 REL_CLASSES: tuple[str, ...] = ("none", *RELATIONS)
 """Edge classes: 0 ``none`` (no relation), then the relations in their canonical order."""
 BOX_FEATURES = 9
@@ -350,7 +350,7 @@ def decode_triplets(
 
     Each ordered pair takes its arg-max class; when both directions of a pair carry a
     relation, the direction with the higher probability is kept (one relation per pair).
-    Sorted, like :meth:`gocfdr_des.cosim.scene_graph.SceneGraph.to_text`.
+    Sorted, like :meth:`gocfdr_des.world.scene_graph.SceneGraph.to_text`.
     """
     best = probs.argmax(axis=1)
     chosen: dict[tuple[int, int], tuple[float, int, int, int]] = {}

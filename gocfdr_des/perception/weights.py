@@ -14,6 +14,7 @@ import torch
 
 from gocfdr_des.perception.segnet import SegNet, SegNetConfig, UNet
 from gocfdr_des.perception.sgnet import SceneGraphNet, SGModel, SGNetConfig
+from gocfdr_des.scenario.detection_schema import COMMITTED_WEIGHTS_DIR
 
 __all__ = [
     "DEFAULT_WEIGHTS_DIR",
@@ -23,7 +24,7 @@ __all__ = [
     "save_weights",
 ]
 
-DEFAULT_WEIGHTS_DIR = Path(__file__).resolve().parents[2] / "models" / "perception"
+DEFAULT_WEIGHTS_DIR = COMMITTED_WEIGHTS_DIR
 """The committed weights (``segnet.pt``, ``sgnet.pt``) of a source checkout."""
 _FORMAT = 1
 

@@ -9,13 +9,21 @@ import platform
 import subprocess
 from datetime import UTC, datetime
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import Any, Protocol
 
 from gocfdr_des import __version__
 from gocfdr_des.results.environment import ENVIRONMENT_HEADING, environment, summary_lines
 
-if TYPE_CHECKING:
-    from gocfdr_des.scenario.loader import Scenario
+
+class Scenario(Protocol):
+    """What a manifest reads of a loaded scenario (``scenario.loader.Scenario``; results sit
+    below the scenario package and do not import it)."""
+
+    name: str
+    source: Any
+    spec: Any
+    points: Any
+    swept_keys: Any
 
 
 def git_commit() -> str | None:

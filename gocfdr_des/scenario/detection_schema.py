@@ -1,16 +1,16 @@
 """Measured detection errors in a scenario: ``fdr.detection`` and the co-simulation's noise.
 
 ``fdr.detection.from_accuracy`` names an ``accuracy.json`` (the scene-graph network's
-held-out relation counts, :mod:`gocfdr_des.perception.accuracy`), relative to the scenario
+held-out relation counts, :mod:`gocfdr_des.scenario.relation_accuracy`), relative to the scenario
 file. With it, GoC's per-frame detection probability (3D scene graph) is the measured one
-of the relation its check watches (:func:`~gocfdr_des.perception.accuracy.watched_relation`)
+of the relation its check watches (:func:`~gocfdr_des.scenario.relation_accuracy.watched_relation`)
 instead of the assumed ``fdr.goc.detection_probability``; the false-alarm probability per
 check is derived, reported beside it and drawn on every fault-free check (counted, not
 acted on: :class:`gocfdr_des.sim.fdr.FalseAlarmTally`). The baselines (VLM checks) and the
 2D-SG ablation (Faster R-CNN) do not run this network and keep their assumed values.
 
 ``cosim.perception_noise.from_accuracy`` builds the co-simulation's per-relation
-:class:`~gocfdr_des.cosim.scene_graph.PerceptionNoise` from the same counts
+:class:`~gocfdr_des.world.scene_graph.PerceptionNoise` from the same counts
 (:func:`noise_from_accuracy`); ``cosim.scene_graph.source: pipeline`` replaces the physics
 scene graph by the real perception pipeline on rendered frames
 (:class:`SceneGraphSourceConfig`).
@@ -32,8 +32,8 @@ from gocfdr_des.scenario.quantities import FrequencyHz
 from gocfdr_des.vocabulary import FaultType, FrameworkId
 
 if TYPE_CHECKING:
-    from gocfdr_des.cosim.scene_graph import PerceptionNoise
-    from gocfdr_des.perception.accuracy import Estimate, RelationAccuracy
+    from gocfdr_des.scenario.relation_accuracy import Estimate, RelationAccuracy
+    from gocfdr_des.world.scene_graph import PerceptionNoise
 
 __all__ = [
     "WEIGHT_FILES",
@@ -53,7 +53,7 @@ RelationName = Literal["grasped by", "inside", "standing on", "touching", "next 
 @lru_cache(maxsize=16)
 def accuracy_file(path: str) -> RelationAccuracy:
     """The validated counts of ``path`` (read once per process)."""
-    from gocfdr_des.perception.accuracy import read_accuracy
+    from gocfdr_des.scenario.relation_accuracy import read_accuracy
 
     return read_accuracy(path)
 
@@ -123,8 +123,8 @@ class MeasuredDetection(StrictModel):
 
 def measured_detection(config: DetectionConfig, fault: str, task: str) -> MeasuredDetection:
     """The detection and false-alarm probability of the check that watches ``fault`` in
-    ``task`` (formulas: :mod:`gocfdr_des.perception.accuracy`)."""
-    from gocfdr_des.perception.accuracy import watched_relation
+    ``task`` (formulas: :mod:`gocfdr_des.scenario.relation_accuracy`)."""
+    from gocfdr_des.scenario.relation_accuracy import watched_relation
 
     watched = watched_relation(fault, task, config.relations.get(fault))  # type: ignore[arg-type]
     accuracy = accuracy_file(config.from_accuracy)
@@ -160,13 +160,13 @@ def noise_from_accuracy(
 
     ``false_negative[r] = fn / (tp + fn)`` (a true triplet is dropped: 1 - recall), and
     ``false_positive[r] = fp / (fp + tn)`` (a near pair without ``r`` gets it), the rates
-    :class:`~gocfdr_des.cosim.scene_graph.PerceptionNoise` draws per triplet and per near
+    :class:`~gocfdr_des.world.scene_graph.PerceptionNoise` draws per triplet and per near
     pair. ``fault`` is a simulator fault type (frames in its state) or None (fault-free
     frames: ``relations_by_fault.none`` where present).
     """
-    from gocfdr_des.cosim.scene_graph import PerceptionNoise
-    from gocfdr_des.cosim.triplets import RELATIONS
-    from gocfdr_des.perception.accuracy import DATASET_FAULT
+    from gocfdr_des.scenario.relation_accuracy import DATASET_FAULT
+    from gocfdr_des.vocabulary import RELATIONS
+    from gocfdr_des.world.scene_graph import PerceptionNoise
 
     accuracy = accuracy_file(path)
     state = (DATASET_FAULT.get(fault, None) if fault else "none") if by_fault else None
@@ -179,13 +179,12 @@ def noise_from_accuracy(
 WEIGHT_FILES: tuple[str, ...] = ("segnet.pt", "sgnet.pt")
 """The trained networks a pipeline scene graph needs (``gocfdr perception train``)."""
 
+COMMITTED_WEIGHTS_DIR = Path(__file__).resolve().parents[2] / "models" / "perception"
+"""The committed trained perception networks (``models/perception`` of the checkout)."""
+
 
 def _weights_dir(path: str | None) -> Path:
-    if path is not None:
-        return Path(path)
-    from gocfdr_des.perception.weights import DEFAULT_WEIGHTS_DIR
-
-    return DEFAULT_WEIGHTS_DIR
+    return Path(path) if path is not None else COMMITTED_WEIGHTS_DIR
 
 
 def missing_weights(path: str | None) -> list[str]:
@@ -197,7 +196,7 @@ def missing_weights(path: str | None) -> list[str]:
 
 class SceneGraphSourceConfig(StrictModel):
     """``cosim.scene_graph``: the co-simulation's scene graphs from the physics state
-    (``physics``, :class:`~gocfdr_des.cosim.scene_graph.SceneGraphBuilder`) or from the real
+    (``physics``, :class:`~gocfdr_des.world.scene_graph.SceneGraphBuilder`) or from the real
     perception pipeline on frames of the cell's ``rgbd`` camera (``pipeline``: segmentation,
     back-projection, scene-graph network, edge points; :mod:`gocfdr_des.cosim.pipeline_graph`).
 

@@ -5,7 +5,7 @@ emits, ``{"plan": [{"robot", "action", "object", "target", "position"?}, ...]}``
 and retreat actions on the scene's own body and robot names. :func:`command_schema` is its
 JSON Schema for one scene (names as enums, so constrained decoding can only name what exists);
 :func:`parse_command` turns a model's text into executable
-:class:`~gocfdr_des.cosim.task.plans.PlanStep` s, and the digital twin's check
+:class:`~gocfdr_des.world.task.plans.PlanStep` s, and the digital twin's check
 (:func:`check_command`) rejects a command that names a missing object, picks with a full
 gripper, places what it does not hold or moves an object out of its arm's reach. A command
 that passes is executed in physics like the teacher's; the physics then decides success.
@@ -20,13 +20,13 @@ from typing import Any
 import jsonschema
 import numpy as np
 
-from gocfdr_des.cosim.physics.control import APPROACH_HEIGHT_M, MoveTo, Pick, Place
-from gocfdr_des.cosim.physics.world import World
 from gocfdr_des.cosim.planners.context import Proposal, RecoveryContext, adopting
 from gocfdr_des.cosim.planners.symbolic import task_jobs
-from gocfdr_des.cosim.task.plans import PlanStep, rest_pose
-from gocfdr_des.cosim.task.specs import task_spec
 from gocfdr_des.cosim.twin import REACH_M, TABLE_BODY, arm_base_m, held_objects
+from gocfdr_des.world.control import APPROACH_HEIGHT_M, MoveTo, Pick, Place
+from gocfdr_des.world.task.plans import PlanStep, rest_pose
+from gocfdr_des.world.task.specs import task_spec
+from gocfdr_des.world.world import World
 
 __all__ = [
     "ACTIONS",

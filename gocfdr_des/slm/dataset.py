@@ -135,7 +135,7 @@ def episode_rows(spec: ScenarioSpec, replication: int) -> tuple[list[dict[str, A
     """One co-simulated episode's rows (every framework's prompt at every round) and its
     summary (scene seed, fault, success)."""
     from gocfdr_des.cosim.bridge import CosimEpisode, EpisodeConfig
-    from gocfdr_des.studies.cosim.point import episode_draws, framework_plan_for
+    from gocfdr_des.cosim.point_draws import episode_draws, framework_plan_for
 
     draws = episode_draws(spec, replication)
     assert draws.fault_kind is not None and spec.fdr is not None
@@ -199,7 +199,7 @@ def build_dataset(
     out: Path, config: DatasetConfig = DatasetConfig(), tasks: tuple[str, ...] | None = None
 ) -> dict:
     """Generate (or resume) the dataset under ``out``; returns the manifest."""
-    from gocfdr_des.cosim.task.specs import TASK_NAMES
+    from gocfdr_des.world.task.specs import TASK_NAMES
 
     tasks = tasks or tuple(TASK_NAMES)
     episodes_dir = out / "episodes"
@@ -230,8 +230,8 @@ def build_dataset(
                     fh.write(json.dumps(row) + "\n")
     schema_dir = out / "schemas"
     schema_dir.mkdir(exist_ok=True)
-    from gocfdr_des.cosim.physics.world import World
-    from gocfdr_des.cosim.task.specs import task_spec
+    from gocfdr_des.world.task.specs import task_spec
+    from gocfdr_des.world.world import World
 
     for task in tasks:
         world = World.from_scene(task_spec(task).scene, 0.01)

@@ -78,8 +78,8 @@ def test_prompts(data: Path, count: int) -> list[dict[str, Any]]:
 
 
 def _scene(task: str):
-    from gocfdr_des.cosim.physics.world import World
-    from gocfdr_des.cosim.task.specs import task_spec
+    from gocfdr_des.world.task.specs import task_spec
+    from gocfdr_des.world.world import World
 
     return World.from_scene(task_spec(task).scene, 0.01)
 
@@ -95,8 +95,8 @@ def run_with_command(row: dict[str, Any], text: str | None) -> dict[str, Any]:
     """Re-run the row's episode with ``text`` as its one recovery command (None: the
     teacher); returns success, the twin's verdict on the command at the stop, and reasons."""
     from gocfdr_des.cosim.bridge import CosimEpisode, EpisodeConfig
+    from gocfdr_des.cosim.point_draws import episode_draws, framework_plan_for
     from gocfdr_des.slm.recovery import ModelRecovery
-    from gocfdr_des.studies.cosim.point import episode_draws, framework_plan_for
 
     spec = point_spec("task", row["task"], ("fdr.max_attempts=1",))
     draws = episode_draws(spec, row["replication"])
@@ -167,7 +167,7 @@ def _context_at_stop(row: dict[str, Any]):
     """The world and recovery context of the row's episode at its first stop."""
     from gocfdr_des.cosim.bridge import CosimEpisode, EpisodeConfig
     from gocfdr_des.cosim.physics_recovery import PhysicsRecovery
-    from gocfdr_des.studies.cosim.point import episode_draws, framework_plan_for
+    from gocfdr_des.cosim.point_draws import episode_draws, framework_plan_for
 
     spec = point_spec("task", row["task"])
     draws = episode_draws(spec, row["replication"])

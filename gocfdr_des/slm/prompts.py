@@ -12,11 +12,11 @@ exactly the prompt of :func:`~gocfdr_des.frameworks.build.framework_plan` (a tes
 
 from __future__ import annotations
 
-from gocfdr_des.cosim.physics.world import World
 from gocfdr_des.cosim.planners.observations import world_task_config
-from gocfdr_des.cosim.scene_graph import SceneGraphBuilder
 from gocfdr_des.frameworks import prompts
 from gocfdr_des.scenario.fdr_schema import FdrConfig, TaskConfig
+from gocfdr_des.world.scene_graph import SceneGraphBuilder
+from gocfdr_des.world.world import World
 
 __all__ = ["framework_prompt", "world_observation", "world_task_config"]
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 
 import gocfdr_des.cosim  # noqa: F401  (sets MUJOCO_GL before mujoco is imported)
-from gocfdr_des.cosim.physics.world import World
+from gocfdr_des.world.world import World
 
 
 @pytest.fixture(scope="module")

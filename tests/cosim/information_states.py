@@ -9,12 +9,12 @@ import mujoco
 import numpy as np
 
 from gocfdr_des.cosim.detection import Detection
-from gocfdr_des.cosim.physics.world import World
 from gocfdr_des.cosim.planners.context import RecoveryContext
-from gocfdr_des.cosim.task.initial_state import make_world
-from gocfdr_des.cosim.task.plans import nominal_plan
-from gocfdr_des.cosim.task.predicates import support_top_z_m
-from gocfdr_des.cosim.triplets import Triplet
+from gocfdr_des.world.task.initial_state import make_world
+from gocfdr_des.world.task.plans import nominal_plan
+from gocfdr_des.world.task.predicates import support_top_z_m
+from gocfdr_des.world.triplets import Triplet
+from gocfdr_des.world.world import World
 
 DROPPED_YAW_RAD = 0.6
 """Yaw of the dropped workpiece (a rotated object)."""

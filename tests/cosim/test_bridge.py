@@ -10,9 +10,10 @@ import numpy as np
 import pytest
 
 from gocfdr_des.cosim.bridge import CosimEpisode, EpisodeConfig
+from gocfdr_des.cosim.point_draws import episode_draws, framework_plan_for
 from gocfdr_des.errors import ScenarioError
 from gocfdr_des.scenario import load_scenario
-from gocfdr_des.studies.cosim.point import episode_draws, framework_plan_for, run_episode_row
+from gocfdr_des.studies.cosim.point import run_episode_row
 
 from helpers import PAPER
 

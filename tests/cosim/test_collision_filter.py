@@ -1,6 +1,6 @@
 """Collision filtering of the scenes: the excluded link pairs of one arm never touch.
 
-:func:`gocfdr_des.cosim.physics.scenes.arm_self_collision_pairs` removes MuJoCo's collision
+:func:`gocfdr_des.world.scenes.arm_self_collision_pairs` removes MuJoCo's collision
 tests between the links of one arm; the claim is that they never find a contact, so the
 physics is bit for bit the same. These tests build the scene with and without the exclusions
 and compare a whole nominal plan, state by state.
@@ -13,11 +13,11 @@ import hashlib
 import numpy as np
 import pytest
 
-from gocfdr_des.cosim.physics import scenes
-from gocfdr_des.cosim.physics.world import World
-from gocfdr_des.cosim.runner import PlanRunner
-from gocfdr_des.cosim.task.initial_state import randomise_initial_state
-from gocfdr_des.cosim.task.plans import nominal_plan
+from gocfdr_des.world import scenes
+from gocfdr_des.world.runner import PlanRunner
+from gocfdr_des.world.task.initial_state import randomise_initial_state
+from gocfdr_des.world.task.plans import nominal_plan
+from gocfdr_des.world.world import World
 
 
 def test_excluded_pairs_are_neither_parent_child_nor_the_two_pads() -> None:

@@ -5,9 +5,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from gocfdr_des.cosim.physics.control import Arm, GraspSpec, MoveTo, Pick, Place, run_motion
-from gocfdr_des.cosim.physics.ik import ToolPose
-from gocfdr_des.cosim.physics.world import World
+from gocfdr_des.world.control import Arm, GraspSpec, MoveTo, Pick, Place, run_motion
+from gocfdr_des.world.ik import ToolPose
+from gocfdr_des.world.world import World
 
 
 def test_move_to_reaches_the_target_and_reports_its_duration(sorting_world: World) -> None:

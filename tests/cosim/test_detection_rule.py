@@ -10,8 +10,8 @@ from dataclasses import replace
 import pytest
 
 from gocfdr_des.cosim.bridge import CosimEpisode, EpisodeConfig
+from gocfdr_des.cosim.point_draws import episode_draws, framework_plan_for
 from gocfdr_des.scenario import load_scenario
-from gocfdr_des.studies.cosim.point import episode_draws, framework_plan_for
 
 from helpers import PAPER
 

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from gocfdr_des.cosim.physics.geometry import aabb_gap_m, aabb_pair_gaps_m
-from gocfdr_des.cosim.scene_graph import SceneGraphBuilder
+from gocfdr_des.world.geometry import aabb_gap_m, aabb_pair_gaps_m
+from gocfdr_des.world.scene_graph import SceneGraphBuilder
 
 
 def test_gap_of_separated_boxes_is_the_corner_distance() -> None:

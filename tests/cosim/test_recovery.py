@@ -14,9 +14,6 @@ from information_states import palletising_out_of_order
 
 from gocfdr_des.cosim.detection import Detection
 from gocfdr_des.cosim.episode import DetectorHook
-from gocfdr_des.cosim.faults import HUMAN_WALK_S, ExternalDisturbance, ObjectDrop, PlacementNoise
-from gocfdr_des.cosim.physics.scenes import HUMAN_BODY, HUMAN_HAND_BODY
-from gocfdr_des.cosim.physics.world import World
 from gocfdr_des.cosim.planners.context import (
     Proposal,
     RecoveryContext,
@@ -25,12 +22,6 @@ from gocfdr_des.cosim.planners.context import (
 )
 from gocfdr_des.cosim.planners.symbolic import SymbolicReplanner
 from gocfdr_des.cosim.planners.waypoint import WaypointReplanner
-from gocfdr_des.cosim.runner import EpisodeHook, PlanRunner
-from gocfdr_des.cosim.scene_graph import SceneGraphBuilder
-from gocfdr_des.cosim.task.initial_state import make_world
-from gocfdr_des.cosim.task.plans import PlanStep, nominal_plan
-from gocfdr_des.cosim.task.success import SETTLE_S, check_success
-from gocfdr_des.cosim.triplets import Triplet
 from gocfdr_des.cosim.twin import (
     DEFAULT_OBSTACLES,
     GRIPPER_RADIUS_M,
@@ -38,6 +29,15 @@ from gocfdr_des.cosim.twin import (
     Verdict,
     relevant_bodies,
 )
+from gocfdr_des.world.faults import HUMAN_WALK_S, ExternalDisturbance, ObjectDrop, PlacementNoise
+from gocfdr_des.world.runner import EpisodeHook, PlanRunner
+from gocfdr_des.world.scene_graph import SceneGraphBuilder
+from gocfdr_des.world.scenes import HUMAN_BODY, HUMAN_HAND_BODY
+from gocfdr_des.world.task.initial_state import make_world
+from gocfdr_des.world.task.plans import PlanStep, nominal_plan
+from gocfdr_des.world.task.success import SETTLE_S, check_success
+from gocfdr_des.world.triplets import Triplet
+from gocfdr_des.world.world import World
 
 #: results that depend on the numerical environment (make repro-check)
 pytestmark = pytest.mark.repro

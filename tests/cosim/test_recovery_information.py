@@ -16,7 +16,6 @@ from information_states import (
     yaw_quat,
 )
 
-from gocfdr_des.cosim.physics.control import Arm
 from gocfdr_des.cosim.planners.estimate import (
     LOST_EXTENT,
     LOST_POSITION,
@@ -33,10 +32,11 @@ from gocfdr_des.cosim.planners.observations import (
 )
 from gocfdr_des.cosim.planners.representation import RepresentationReplanner
 from gocfdr_des.cosim.planners.symbolic import SymbolicReplanner
-from gocfdr_des.cosim.triplets import caption_of
 from gocfdr_des.errors import ScenarioError
 from gocfdr_des.frameworks import prompts
 from gocfdr_des.scenario.loader import load_scenario
+from gocfdr_des.world.control import Arm
+from gocfdr_des.world.triplets import caption_of
 
 from helpers import PAPER
 

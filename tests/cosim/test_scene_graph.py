@@ -5,14 +5,14 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from gocfdr_des.cosim.physics.world import World
-from gocfdr_des.cosim.scene_graph import (
+from gocfdr_des.world.scene_graph import (
     HUMAN_NEAR_DISTANCE_M,
     NEAR_DISTANCE_M,
     PerceptionNoise,
     SceneGraphBuilder,
 )
-from gocfdr_des.cosim.triplets import Triplet
+from gocfdr_des.world.triplets import Triplet
+from gocfdr_des.world.world import World
 
 TABLE_TOP_Z_M = 0.75
 CUBE_HALF_M = 0.025

@@ -8,8 +8,8 @@ import mujoco
 import numpy as np
 import pytest
 
-from gocfdr_des.cosim.physics import scenes
-from gocfdr_des.cosim.physics.world import (
+from gocfdr_des.world import scenes
+from gocfdr_des.world.world import (
     TimestepContractError,
     UnstablePhysicsError,
     World,

@@ -10,12 +10,12 @@ import pytest
 
 from gocfdr_des.cosim.detection import detect_motion_fault, detect_task_fault
 from gocfdr_des.cosim.episode import EpisodeResult, run_episode, run_nominal
-from gocfdr_des.cosim.faults import ExternalDisturbance, ObjectDrop, PlacementNoise, make_fault
-from gocfdr_des.cosim.scene_graph import SceneGraph
-from gocfdr_des.cosim.task.initial_state import make_world
-from gocfdr_des.cosim.task.plans import nominal_plan
-from gocfdr_des.cosim.task.specs import TASK_NAMES, task_spec
-from gocfdr_des.cosim.triplets import Triplet
+from gocfdr_des.world.faults import ExternalDisturbance, ObjectDrop, PlacementNoise, make_fault
+from gocfdr_des.world.scene_graph import SceneGraph
+from gocfdr_des.world.task.initial_state import make_world
+from gocfdr_des.world.task.plans import nominal_plan
+from gocfdr_des.world.task.specs import TASK_NAMES, task_spec
+from gocfdr_des.world.triplets import Triplet
 
 #: results that depend on the numerical environment (make repro-check)
 pytestmark = pytest.mark.repro

@@ -5,10 +5,10 @@ from __future__ import annotations
 import pytest
 
 import gocfdr_des.cosim  # noqa: F401  (sets MUJOCO_GL before mujoco is imported)
-from gocfdr_des.cosim.physics.world import World
-from gocfdr_des.cosim.scene_graph import SceneGraphBuilder
 from gocfdr_des.perception.camera import RgbdCamera
 from gocfdr_des.scenario.perception_schema import RgbdCameraConfig
+from gocfdr_des.world.scene_graph import SceneGraphBuilder
+from gocfdr_des.world.world import World
 
 
 @pytest.fixture(scope="session")

@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 from accuracy_fixture import BY_FAULT, OVERALL, accuracy_data, write_accuracy
 
-from gocfdr_des.perception.accuracy import (
+from gocfdr_des.scenario.relation_accuracy import (
     AccuracyFileError,
     read_accuracy,
     watched_relation,

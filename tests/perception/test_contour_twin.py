@@ -110,12 +110,12 @@ def test_the_report_line_counts_the_disagreements():
 def test_contours_twin_from_a_rendered_frame_covers_the_visible_objects():
     import gocfdr_des.cosim  # noqa: F401  (MUJOCO_GL before mujoco)
     from gocfdr_des.cosim.contour_twin import ContourSource
-    from gocfdr_des.cosim.physics.scenes import HUMAN_BODY, HUMAN_HAND_BODY
-    from gocfdr_des.cosim.task.initial_state import make_world
     from gocfdr_des.perception.contour import contour_error_m
     from gocfdr_des.perception.ground_truth import body_outline
     from gocfdr_des.scenario.cosim_schema import TwinConfig
     from gocfdr_des.scenario.perception_schema import RgbdCameraConfig
+    from gocfdr_des.world.scenes import HUMAN_BODY, HUMAN_HAND_BODY
+    from gocfdr_des.world.task.initial_state import make_world
 
     world = make_world("grocery_packing", 3)
     boxes = DigitalTwin.from_world(

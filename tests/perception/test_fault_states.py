@@ -5,10 +5,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from gocfdr_des.cosim.physics.geometry import tilt_rad
-from gocfdr_des.cosim.runner import PlanRunner
-from gocfdr_des.cosim.task.plans import nominal_plan
 from gocfdr_des.perception.fault_states import KNOCK_PUSH_M, FaultState
+from gocfdr_des.world.geometry import tilt_rad
+from gocfdr_des.world.runner import PlanRunner
+from gocfdr_des.world.task.plans import nominal_plan
 
 
 def test_knock_over_tips_a_free_object_by_90_degrees_and_labels_it(sorting_camera):

@@ -8,8 +8,6 @@ import mujoco
 import numpy as np
 import pytest
 
-from gocfdr_des.cosim.physics.world import World
-from gocfdr_des.cosim.scene_graph import SceneGraphBuilder
 from gocfdr_des.perception.ground_truth import (
     CIRCLE_POINTS,
     body_outline,
@@ -17,6 +15,8 @@ from gocfdr_des.perception.ground_truth import (
     object_points_m,
     relations_by_name,
 )
+from gocfdr_des.world.scene_graph import SceneGraphBuilder
+from gocfdr_des.world.world import World
 
 
 def _area(ring: np.ndarray) -> float:

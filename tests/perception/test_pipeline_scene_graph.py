@@ -11,10 +11,7 @@ import pytest
 import gocfdr_des.cosim  # noqa: F401  (sets MUJOCO_GL before mujoco is imported)
 from gocfdr_des.cosim.bridge import EpisodeConfig
 from gocfdr_des.cosim.detection import detect_task_fault
-from gocfdr_des.cosim.physics.world import World
 from gocfdr_des.cosim.pipeline_graph import PipelineSceneGraphBuilder, load_pipeline
-from gocfdr_des.cosim.scene_graph import SceneGraphBuilder
-from gocfdr_des.cosim.triplets import Triplet
 from gocfdr_des.errors import ScenarioError
 from gocfdr_des.perception.segnet import SegNetConfig, UNet
 from gocfdr_des.perception.sgnet import SGModel, SGNetConfig
@@ -22,6 +19,9 @@ from gocfdr_des.perception.weights import save_weights
 from gocfdr_des.rng import stream
 from gocfdr_des.scenario import load_scenario
 from gocfdr_des.scenario.perception_schema import RgbdCameraConfig
+from gocfdr_des.world.scene_graph import SceneGraphBuilder
+from gocfdr_des.world.triplets import Triplet
+from gocfdr_des.world.world import World
 
 from helpers import PAPER
 

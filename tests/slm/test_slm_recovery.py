@@ -7,9 +7,9 @@ import pytest
 
 from gocfdr_des.cosim.bridge import CosimEpisode, EpisodeConfig
 from gocfdr_des.cosim.planners.symbolic import SymbolicReplanner
+from gocfdr_des.cosim.point_draws import episode_draws, framework_plan_for
 from gocfdr_des.slm.dataset import point_spec
 from gocfdr_des.slm.recovery import ModelRecovery
-from gocfdr_des.studies.cosim.point import episode_draws, framework_plan_for
 
 pytestmark = pytest.mark.slow  # three co-simulated episodes (~10 s)
 

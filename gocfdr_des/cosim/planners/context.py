@@ -5,12 +5,12 @@ After a detection the robot is stopped and a :class:`RecoveryPlanner` proposes w
 :class:`~gocfdr_des.cosim.planners.symbolic.SymbolicReplanner` and the motion-level
 :class:`~gocfdr_des.cosim.planners.waypoint.WaypointReplanner` stand in for it).
 
-A :class:`Proposal` carries executable :class:`~gocfdr_des.cosim.task.plans.PlanStep` s (built
-with the :mod:`~gocfdr_des.cosim.physics.control` motions like
-:func:`~gocfdr_des.cosim.task.plans.nominal_plan`) and the structured text a model would emit.
+A :class:`Proposal` carries executable :class:`~gocfdr_des.world.task.plans.PlanStep` s (built
+with the :mod:`~gocfdr_des.world.control` motions like
+:func:`~gocfdr_des.world.task.plans.nominal_plan`) and the structured text a model would emit.
 :func:`recovery_plan` joins it with the rest of the nominal plan for a
-:class:`~gocfdr_des.cosim.runner.PlanRunner`; every step of it first syncs its
-:class:`~gocfdr_des.cosim.physics.control.Arm` with the grasp welds active in the world, so a
+:class:`~gocfdr_des.world.runner.PlanRunner`; every step of it first syncs its
+:class:`~gocfdr_des.world.control.Arm` with the grasp welds active in the world, so a
 fresh runner (fresh arms) takes over an object held at the stop correctly.
 """
 
@@ -24,15 +24,15 @@ from typing import TYPE_CHECKING, Literal, Protocol
 import numpy as np
 
 from gocfdr_des.cosim.detection import Detection
-from gocfdr_des.cosim.physics.control import Arm, Motion
-from gocfdr_des.cosim.physics.ik import ToolPose
-from gocfdr_des.cosim.physics.world import World
-from gocfdr_des.cosim.task.plans import PlanStep
-from gocfdr_des.cosim.task.specs import task_spec
 from gocfdr_des.cosim.twin import held_objects
+from gocfdr_des.world.control import Arm, Motion
+from gocfdr_des.world.ik import ToolPose
+from gocfdr_des.world.task.plans import PlanStep
+from gocfdr_des.world.task.specs import task_spec
+from gocfdr_des.world.world import World
 
 if TYPE_CHECKING:
-    from gocfdr_des.cosim.runner import PlanRunner
+    from gocfdr_des.world.runner import PlanRunner
 
 __all__ = [
     "Proposal",
@@ -52,7 +52,7 @@ class RecoveryContext:
     """What a recovery planner is told about a stopped fault (paper Sec. III-C).
 
     Attributes:
-        task: Task name (see :data:`~gocfdr_des.cosim.task.specs.TASK_NAMES`).
+        task: Task name (see :data:`~gocfdr_des.world.task.specs.TASK_NAMES`).
         level: ``task`` or ``motion``.
         detection: The detection that stopped the robot.
         robot: The robot to recover with (motion level), or the arm that was moving when
@@ -173,7 +173,7 @@ def recovery_plan(proposal: Proposal, plan: Sequence[PlanStep]) -> list[PlanStep
 
     Every step syncs its arm with the active grasp welds first (see
     :func:`adopt_grasp_state`), so the list runs correctly in a fresh
-    :class:`~gocfdr_des.cosim.runner.PlanRunner`.
+    :class:`~gocfdr_des.world.runner.PlanRunner`.
     """
     if not proposal.feasible:
         raise ValueError(f"The proposal is infeasible: {proposal.output_text}")

@@ -20,13 +20,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from gocfdr_des.cosim.physics.control import yaw_of_quat
-from gocfdr_des.cosim.physics.scenes import HUMAN_HAND_BODY
-from gocfdr_des.cosim.physics.world import World
 from gocfdr_des.cosim.planners.footprints import body_frame_box_m
-from gocfdr_des.cosim.task.predicates import why_not_related
-from gocfdr_des.cosim.task.specs import task_spec
 from gocfdr_des.cosim.twin import body_box_m, held_objects
+from gocfdr_des.world.control import yaw_of_quat
+from gocfdr_des.world.scenes import HUMAN_HAND_BODY
+from gocfdr_des.world.task.predicates import why_not_related
+from gocfdr_des.world.task.specs import task_spec
+from gocfdr_des.world.world import World
 
 __all__ = [
     "LOST_EXTENT",

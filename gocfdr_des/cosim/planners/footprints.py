@@ -7,7 +7,7 @@ import math
 import mujoco
 import numpy as np
 
-from gocfdr_des.cosim.physics.world import World
+from gocfdr_des.world.world import World
 
 __all__ = ["body_frame_box_m", "box_at", "xy_overlap"]
 

@@ -33,8 +33,6 @@ import re
 
 import numpy as np
 
-from gocfdr_des.cosim.physics.scenes import HUMAN_HAND_BODY
-from gocfdr_des.cosim.physics.world import World
 from gocfdr_des.cosim.planners.context import RecoveryContext, tcp_pose
 from gocfdr_des.cosim.planners.estimate import (
     LOST_EXTENT,
@@ -48,11 +46,13 @@ from gocfdr_des.cosim.planners.estimate import (
 )
 from gocfdr_des.cosim.planners.footprints import box_at
 from gocfdr_des.cosim.planners.symbolic import task_jobs
-from gocfdr_des.cosim.triplets import Triplet, caption_of
 from gocfdr_des.cosim.twin import body_box_m, table_top_z_m
 from gocfdr_des.frameworks import prompts
 from gocfdr_des.scenario.fdr_schema import TaskConfig, TaskObject
 from gocfdr_des.vocabulary import RECOVERY_INFORMATION_SOURCES
+from gocfdr_des.world.scenes import HUMAN_HAND_BODY
+from gocfdr_des.world.triplets import Triplet, caption_of
+from gocfdr_des.world.world import World
 
 __all__ = [
     "DEFAULT_HALF_EXTENT_M",

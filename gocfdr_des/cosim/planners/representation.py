@@ -15,11 +15,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from gocfdr_des.cosim.physics.world import World
 from gocfdr_des.cosim.planners.context import Proposal, RecoveryContext, check_robot
 from gocfdr_des.cosim.planners.observations import framework_estimate
 from gocfdr_des.cosim.planners.symbolic import plan_on_estimate
 from gocfdr_des.scenario.fdr_schema import TaskConfig
+from gocfdr_des.world.world import World
 
 __all__ = ["RepresentationReplanner"]
 

@@ -13,8 +13,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from gocfdr_des.cosim.physics.control import APPROACH_HEIGHT_M, Arm, GraspSpec, MoveTo, Pick, Place
-from gocfdr_des.cosim.physics.world import World
 from gocfdr_des.cosim.planners.context import (
     Proposal,
     RecoveryContext,
@@ -24,9 +22,6 @@ from gocfdr_des.cosim.planners.context import (
 )
 from gocfdr_des.cosim.planners.estimate import SceneEstimate, full_state_estimate
 from gocfdr_des.cosim.planners.footprints import box_at, xy_overlap
-from gocfdr_des.cosim.task.plans import PlanStep, rest_pose
-from gocfdr_des.cosim.task.specs import Placement, task_spec
-from gocfdr_des.cosim.triplets import Triplet, caption_of
 from gocfdr_des.cosim.twin import (
     REACH_M,
     TABLE_BODY,
@@ -34,6 +29,11 @@ from gocfdr_des.cosim.twin import (
     body_box_m,
     table_top_z_m,
 )
+from gocfdr_des.world.control import APPROACH_HEIGHT_M, Arm, GraspSpec, MoveTo, Pick, Place
+from gocfdr_des.world.task.plans import PlanStep, rest_pose
+from gocfdr_des.world.task.specs import Placement, task_spec
+from gocfdr_des.world.triplets import Triplet, caption_of
+from gocfdr_des.world.world import World
 
 __all__ = ["RecoveryInfeasibleError", "SymbolicReplanner", "plan_on_estimate", "task_jobs"]
 
@@ -454,7 +454,7 @@ class SymbolicReplanner:
     an item to be re-grasped, is first moved to its own target (when that is possible now)
     or set aside on the table. Each object is handled by its assigned arm (another arm if
     only that one reaches it); in two-arm tasks an arm retreats to rest before the other
-    moves, like :func:`~gocfdr_des.cosim.task.plans.nominal_plan`. The nominal plan then resumes
+    moves, like :func:`~gocfdr_des.world.task.plans.nominal_plan`. The nominal plan then resumes
     after the interrupted job's place step (or at the interrupted retreat if that arm is not
     back at rest yet). Deterministic: ``feedback`` and ``rng`` are not used.
 

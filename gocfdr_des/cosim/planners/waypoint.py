@@ -14,10 +14,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from gocfdr_des.cosim.physics.control import MoveTo
-from gocfdr_des.cosim.physics.ik import ToolPose
-from gocfdr_des.cosim.physics.robot import GRIPPER_CLOSED_CTRL
-from gocfdr_des.cosim.physics.world import World
 from gocfdr_des.cosim.planners.context import (
     Proposal,
     RecoveryContext,
@@ -25,7 +21,6 @@ from gocfdr_des.cosim.planners.context import (
     check_robot,
     tcp_pose,
 )
-from gocfdr_des.cosim.task.plans import PlanStep
 from gocfdr_des.cosim.twin import (
     DEFAULT_OBSTACLES,
     GRIPPER_RADIUS_M,
@@ -35,6 +30,11 @@ from gocfdr_des.cosim.twin import (
     held_objects,
     relevant_bodies,
 )
+from gocfdr_des.world.control import MoveTo
+from gocfdr_des.world.ik import ToolPose
+from gocfdr_des.world.robot import GRIPPER_CLOSED_CTRL
+from gocfdr_des.world.task.plans import PlanStep
+from gocfdr_des.world.world import World
 
 __all__ = ["CLEARANCE_STEP_M", "MAX_CLEARANCE_M", "MIN_CLEARANCE_M", "WaypointReplanner"]
 
@@ -81,7 +81,7 @@ class WaypointReplanner:
     :data:`REACH_MARGIN_M` inside the arm's reach; if the point above the goal does not, or
     the twin reported a reach violation, the proposal only retreats and waits there.
 
-    The waypoints execute as :class:`~gocfdr_des.cosim.physics.control.MoveTo` motions at the
+    The waypoints execute as :class:`~gocfdr_des.world.control.MoveTo` motions at the
     current tool yaw; the gripper and a held object are kept. The nominal plan resumes at
     the interrupted step (after it, if a pick already holds its object or a place already
     released it).

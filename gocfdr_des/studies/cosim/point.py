@@ -20,13 +20,13 @@ from typing import TYPE_CHECKING, Any
 
 import pandas as pd
 
+from gocfdr_des.cosim.point_draws import episode_draws, framework_plan_for
 from gocfdr_des.results.records import StageRecord
-from gocfdr_des.rng import stream
 from gocfdr_des.scenario.schema import ScenarioSpec
 from gocfdr_des.vocabulary import fdr_category
 
 if TYPE_CHECKING:
-    from gocfdr_des.cosim.bridge import EpisodeConfig, EpisodeDraws
+    from gocfdr_des.cosim.bridge import EpisodeConfig
     from gocfdr_des.frameworks.plan import FrameworkPlan
 
 
@@ -70,35 +70,6 @@ EPISODE_FLOAT_COLUMNS = (
 are stored as float64 whichever episodes a task holds (a task whose episodes all lack one
 would otherwise give the column Python ``None`` objects, and the concatenated table would
 depend on how the episodes were split into tasks)."""
-
-
-def framework_plan_for(spec: ScenarioSpec, fault: str) -> FrameworkPlan:
-    """The framework plan of the point for one fault kind."""
-    from gocfdr_des.frameworks.build import framework_plan
-
-    assert spec.fdr is not None
-    fdr = spec.fdr.model_copy(update={"fault": fault})
-    return framework_plan(spec.model_copy(update={"fdr": fdr}))
-
-
-def episode_draws(spec: ScenarioSpec, replication: int) -> EpisodeDraws:
-    """Initial-state seed, fault kind, fault time and streams of replication ``replication``
-    (each kind of the episode's draws from its own ``rep r / cosim / <name>`` stream, see
-    :class:`~gocfdr_des.cosim.bridge.EpisodeStreams`)."""
-    from gocfdr_des.cosim.bridge import EpisodeDraws, EpisodeStreams
-
-    cosim = spec.cosim
-    assert cosim is not None
-    seed = int(stream(spec.seed, "rep", replication, "cosim", "initial_state").integers(2**31))
-    draw = stream(spec.seed, "rep", replication, "cosim", "fault")
-    kind = cosim.faults[int(draw.integers(len(cosim.faults)))]
-    lo, hi = cosim.fault_window_s
-    return EpisodeDraws(
-        seed=seed,
-        fault_kind=kind,
-        fault_time_s=float(draw.uniform(lo, hi)),
-        streams=EpisodeStreams.named(spec.seed, replication),
-    )
 
 
 def run_episode_row(

@@ -166,7 +166,7 @@ def _assumptions(spec: dict[str, Any]) -> str:
         lines.append(
             "- GoC detection measured: the per-frame detection probability of the 3D-SG "
             f"checks is derived from `{fdr['detection']['from_accuracy']}` (the relation "
-            "each fault type's check watches; `gocfdr_des/perception/accuracy.py`), "
+            "each fault type's check watches; `gocfdr_des/scenario/relation_accuracy.py`), "
             "replacing the assumed value above; the summary's `detection_probability`, "
             "`false_alarm_probability` and `detection_source` columns give each point's. "
             "Fault-free GoC checks raise false alarms with that probability (counted in "

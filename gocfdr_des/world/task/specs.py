@@ -7,7 +7,7 @@ from typing import Literal
 
 import numpy as np
 
-from gocfdr_des.cosim.physics.control import GraspSpec
+from gocfdr_des.world.control import GraspSpec
 
 __all__ = ["TASK_NAMES", "Placement", "Relation", "TaskSpec", "task_spec"]
 

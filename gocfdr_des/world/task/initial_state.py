@@ -10,8 +10,8 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
-from gocfdr_des.cosim.physics.world import World
-from gocfdr_des.cosim.task.specs import task_spec
+from gocfdr_des.world.task.specs import task_spec
+from gocfdr_des.world.world import World
 
 __all__ = ["INIT_JITTER_XY_M", "INIT_JITTER_YAW_RAD", "make_world", "randomise_initial_state"]
 

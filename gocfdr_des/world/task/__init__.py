@@ -6,14 +6,14 @@ randomisation), :mod:`.predicates` (geometric predicates: held, inside, standing
 :mod:`.success` (the paper's success criterion). The public names are re-exported here.
 """
 
-from gocfdr_des.cosim.task.initial_state import (
+from gocfdr_des.world.task.initial_state import (
     INIT_JITTER_XY_M,
     INIT_JITTER_YAW_RAD,
     make_world,
     randomise_initial_state,
 )
-from gocfdr_des.cosim.task.plans import ActionKind, PlanStep, nominal_plan, rest_pose
-from gocfdr_des.cosim.task.predicates import (
+from gocfdr_des.world.task.plans import ActionKind, PlanStep, nominal_plan, rest_pose
+from gocfdr_des.world.task.predicates import (
     MAX_TILT_RAD,
     SUPPORT_TOL_M,
     WALL_TOL_M,
@@ -24,8 +24,8 @@ from gocfdr_des.cosim.task.predicates import (
     why_not_related,
     why_not_standing_on,
 )
-from gocfdr_des.cosim.task.specs import TASK_NAMES, Placement, Relation, TaskSpec, task_spec
-from gocfdr_des.cosim.task.success import REST_SPEED_M_S, SETTLE_S, SuccessReport, check_success
+from gocfdr_des.world.task.specs import TASK_NAMES, Placement, Relation, TaskSpec, task_spec
+from gocfdr_des.world.task.success import REST_SPEED_M_S, SETTLE_S, SuccessReport, check_success
 
 __all__ = [
     "INIT_JITTER_XY_M",

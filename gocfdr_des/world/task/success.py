@@ -4,10 +4,10 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from gocfdr_des.cosim.physics.geometry import body_speed_m_s
-from gocfdr_des.cosim.physics.world import World
-from gocfdr_des.cosim.task.predicates import is_held, why_not_related
-from gocfdr_des.cosim.task.specs import task_spec
+from gocfdr_des.world.geometry import body_speed_m_s
+from gocfdr_des.world.task.predicates import is_held, why_not_related
+from gocfdr_des.world.task.specs import task_spec
+from gocfdr_des.world.world import World
 
 __all__ = ["REST_SPEED_M_S", "SETTLE_S", "SuccessReport", "check_success"]
 
@@ -31,7 +31,7 @@ def check_success(world: World, task: str) -> SuccessReport:
     - sorting: every workpiece inside the container of its colour;
     - packing: every item inside the bin's walls, resting on its floor;
     - palletising: large on the pallet, medium on large, small on medium (larger below),
-      each tilted less than :data:`~gocfdr_des.cosim.task.predicates.MAX_TILT_RAD`.
+      each tilted less than :data:`~gocfdr_des.world.task.predicates.MAX_TILT_RAD`.
 
     In all tasks every item must also be released and resting (speed below
     :data:`REST_SPEED_M_S`).

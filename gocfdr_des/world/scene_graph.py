@@ -32,15 +32,15 @@ from typing import Literal
 
 import numpy as np
 
-from gocfdr_des.cosim.physics.geometry import (
+from gocfdr_des.world.geometry import (
     aabb_pair_gaps_m,
     body_collision_geoms,
     contact_geom_pairs,
     geom_aabbs_m,
 )
-from gocfdr_des.cosim.physics.scenes import HUMAN_BODY, HUMAN_HAND_BODY
-from gocfdr_des.cosim.physics.world import World
-from gocfdr_des.cosim.triplets import RELATIONS, Triplet, caption_of
+from gocfdr_des.world.scenes import HUMAN_BODY, HUMAN_HAND_BODY
+from gocfdr_des.world.triplets import RELATIONS, Triplet, caption_of
+from gocfdr_des.world.world import World
 
 __all__ = [
     "HUMAN_NEAR_DISTANCE_M",

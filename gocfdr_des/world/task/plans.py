@@ -1,7 +1,7 @@
 """Nominal plans of the tasks: ordered (robot, motion) steps with their expected triplets.
 
 A plan is an ordered list of :class:`PlanStep` (robot, motion), executed one motion at a time
-by a :class:`~gocfdr_des.cosim.runner.PlanRunner`; two-arm tasks alternate the arms and send
+by a :class:`~gocfdr_des.world.runner.PlanRunner`; two-arm tasks alternate the arms and send
 each arm back to its rest pose before the other one moves, so the arms never share the
 workspace at the same time. Every step declares the triplets the scene graph must contain
 after it completes (paper Sec. III-C: e.g. ``(large parcel, grasped by, left robot)`` after
@@ -17,13 +17,13 @@ from typing import Literal
 import mujoco
 import numpy as np
 
-from gocfdr_des.cosim.physics.control import Arm, Motion, MoveTo, Pick, Place
-from gocfdr_des.cosim.physics.ik import ToolPose
-from gocfdr_des.cosim.physics.robot import HOME_QPOS_RAD
-from gocfdr_des.cosim.physics.world import World
-from gocfdr_des.cosim.task.predicates import half_height_m, support_top_z_m
-from gocfdr_des.cosim.task.specs import task_spec
-from gocfdr_des.cosim.triplets import Triplet, caption_of
+from gocfdr_des.world.control import Arm, Motion, MoveTo, Pick, Place
+from gocfdr_des.world.ik import ToolPose
+from gocfdr_des.world.robot import HOME_QPOS_RAD
+from gocfdr_des.world.task.predicates import half_height_m, support_top_z_m
+from gocfdr_des.world.task.specs import task_spec
+from gocfdr_des.world.triplets import Triplet, caption_of
+from gocfdr_des.world.world import World
 
 __all__ = ["ActionKind", "PlanStep", "nominal_plan", "rest_pose"]
 

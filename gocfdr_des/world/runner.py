@@ -20,9 +20,9 @@ from typing import Protocol, TypeVar
 
 import simpy
 
-from gocfdr_des.cosim.physics.control import Arm, Motion
-from gocfdr_des.cosim.physics.world import World
-from gocfdr_des.cosim.task.plans import PlanStep
+from gocfdr_des.world.control import Arm, Motion
+from gocfdr_des.world.task.plans import PlanStep
+from gocfdr_des.world.world import World
 
 __all__ = [
     "IMMEDIATE",

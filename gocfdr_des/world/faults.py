@@ -1,4 +1,4 @@
-"""Fault injection (paper Sec. V-A), as :class:`~gocfdr_des.cosim.runner.EpisodeHook` s.
+"""Fault injection (paper Sec. V-A), as :class:`~gocfdr_des.world.runner.EpisodeHook` s.
 
 Each fault is armed at a simulated time ``at_s`` and fires at the first control tick at or
 after it where it applies; randomness comes only from the Generator passed in.
@@ -23,10 +23,10 @@ from typing import Literal
 
 import numpy as np
 
-from gocfdr_des.cosim.physics.control import APPROACH_HEIGHT_M, Pick, Place
-from gocfdr_des.cosim.physics.scenes import HUMAN_HAND_BODY
-from gocfdr_des.cosim.runner import EpisodeHook, PlanRunner
 from gocfdr_des.vocabulary import FAULT_LEVEL, FAULT_TYPES, FaultType
+from gocfdr_des.world.control import APPROACH_HEIGHT_M, Pick, Place
+from gocfdr_des.world.runner import EpisodeHook, PlanRunner
+from gocfdr_des.world.scenes import HUMAN_HAND_BODY
 
 __all__ = [
     "FAULT_KINDS",

@@ -23,9 +23,9 @@ from typing import Literal
 
 import numpy as np
 
-from gocfdr_des.cosim.physics.ik import DifferentialIK, ToolPose
-from gocfdr_des.cosim.physics.robot import GRIPPER_CLOSED_CTRL, GRIPPER_OPEN_CTRL, RobotHandles
-from gocfdr_des.cosim.physics.world import World
+from gocfdr_des.world.ik import DifferentialIK, ToolPose
+from gocfdr_des.world.robot import GRIPPER_CLOSED_CTRL, GRIPPER_OPEN_CTRL, RobotHandles
+from gocfdr_des.world.world import World
 
 __all__ = [
     "CAPTURE_RADIUS_M",

@@ -10,9 +10,9 @@ the third-party assets is copied into this repository.
 Naming after the build: robot ``left`` owns ``left/shoulder_pan_joint`` ...,
 ``left/gripper/pinch`` (the tool centre point site) and ``left/gripper/fingers_actuator``.
 Every (grasper, object) pair gets an inactive weld equality named ``grasp/<grasper>/<object>``
-(grasper = robot name or ``human``); see :mod:`gocfdr_des.cosim.physics.control`.
+(grasper = robot name or ``human``); see :mod:`gocfdr_des.world.control`.
 
-Command line: ``python -m gocfdr_des.cosim.physics.scenes NAME [--render out.png]``.
+Command line: ``python -m gocfdr_des.world.scenes NAME [--render out.png]``.
 """
 
 from __future__ import annotations
@@ -62,7 +62,7 @@ HUMAN_HAND_BODY = "human_hand"
 GRIPPER_PREFIX = "gripper/"
 MOUNT_PREFIX = "mount_"
 
-_PACKAGE_DIR = Path(__file__).resolve().parents[2]
+_PACKAGE_DIR = Path(__file__).resolve().parents[1]
 #: the checkout's models/cosim/, or the copy a wheel build ships in the package (setup.py)
 _MODELS_DIRS = (
     _PACKAGE_DIR.parent / "models" / "cosim",
@@ -278,7 +278,7 @@ def scene_layout(name: str) -> SceneLayout:
 
 def main(argv: list[str] | None = None) -> int:
     """Load one scene headless, step it for ``--seconds`` and optionally render a PNG."""
-    parser = argparse.ArgumentParser(prog="python -m gocfdr_des.cosim.physics.scenes")
+    parser = argparse.ArgumentParser(prog="python -m gocfdr_des.world.scenes")
     parser.add_argument("name", choices=SCENE_NAMES)
     parser.add_argument("--seconds", type=float, default=1.0, help="simulated time to step")
     parser.add_argument("--render", type=Path, default=None, help="write a PNG of the camera")
@@ -286,7 +286,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--height", type=int, default=720)
     args = parser.parse_args(argv)
 
-    from gocfdr_des.cosim.physics.world import World  # local: world imports this module
+    from gocfdr_des.world.world import World  # local: world imports this module
 
     world = World.from_scene(args.name)
     steps = world.run_for(args.seconds)

@@ -16,8 +16,8 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-from gocfdr_des.cosim.physics.robot import GRIPPER_OPEN_CTRL, HOME_QPOS_RAD, RobotHandles
-from gocfdr_des.cosim.physics.scenes import (
+from gocfdr_des.world.robot import GRIPPER_OPEN_CTRL, HOME_QPOS_RAD, RobotHandles
+from gocfdr_des.world.scenes import (
     HUMAN_BODY,
     HUMAN_HAND_BODY,
     SceneLayout,
@@ -91,7 +91,7 @@ class World:
     """One scene's MjModel/MjData, stepped in control periods.
 
     Args:
-        model: Compiled scene (from :func:`gocfdr_des.cosim.physics.scenes.build_model`).
+        model: Compiled scene (from :func:`gocfdr_des.world.scenes.build_model`).
         layout: The scene's layout.
         control_period_s: Control period; must be a whole multiple of ``model.opt.timestep``.
     """

@@ -20,7 +20,7 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-from gocfdr_des.cosim.physics.robot import RobotHandles
+from gocfdr_des.world.robot import RobotHandles
 
 __all__ = ["DifferentialIK", "ToolPose", "top_down_rotation"]
 

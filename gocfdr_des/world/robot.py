@@ -7,7 +7,7 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-from gocfdr_des.cosim.physics.scenes import ARM_JOINTS, GRIPPER_PREFIX
+from gocfdr_des.world.scenes import ARM_JOINTS, GRIPPER_PREFIX
 
 __all__ = ["GRIPPER_CLOSED_CTRL", "GRIPPER_OPEN_CTRL", "HOME_QPOS_RAD", "RobotHandles"]
 

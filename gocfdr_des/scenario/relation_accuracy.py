@@ -65,9 +65,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Literal
 
-from gocfdr_des.cosim.triplets import RELATIONS
 from gocfdr_des.results.statistics import wilson_interval
-from gocfdr_des.vocabulary import FAULT_LEVEL, FAULT_TYPES
+from gocfdr_des.vocabulary import FAULT_LEVEL, FAULT_TYPES, RELATIONS
 
 __all__ = [
     "COUNT_KEYS",
@@ -167,7 +166,7 @@ def watched_relation(fault: str, task: str, override: str | None = None) -> Watc
     ``object_drop`` -> ``grasped by`` (presence: the carried object's grasp triplet);
     ``placement_noise`` -> the relation of the task's place steps (presence: ``inside`` for
     workpiece sorting and grocery packing, ``standing on`` for parcel palletising, read from
-    :func:`gocfdr_des.cosim.task.specs.task_spec`); ``external_disturbance`` -> ``next to``
+    :func:`gocfdr_des.world.task.specs.task_spec`); ``external_disturbance`` -> ``next to``
     (absence: a robot next to the human). ``override`` replaces the relation (a task the
     co-simulation does not know, or a different reading); raises ValueError for an unknown
     fault type, relation or task.
@@ -183,7 +182,7 @@ def watched_relation(fault: str, task: str, override: str | None = None) -> Watc
         return WatchedRelation("grasped by", check)
     if fault == "external_disturbance":
         return WatchedRelation("next to", check)
-    from gocfdr_des.cosim.task.specs import task_spec
+    from gocfdr_des.world.task.specs import task_spec
 
     try:
         spec = task_spec(task)
@@ -332,7 +331,7 @@ def _relation_table(path: Path, key: str, table: object, *, complete: bool) -> d
 def read_accuracy(path: str | Path) -> RelationAccuracy:
     """Read and validate an ``accuracy.json`` (format: ``notes/PERCEPTION_CONTRACT.md``).
 
-    ``relations`` must hold every relation of :data:`gocfdr_des.cosim.triplets.RELATIONS`
+    ``relations`` must hold every relation of :data:`gocfdr_des.world.triplets.RELATIONS`
     with integer ``tp``, ``fp``, ``fn``, ``tn``; ``relations_by_fault`` (optional) maps
     dataset fault states to some of them. Written ratios must agree with the counts. Raises
     :class:`AccuracyFileError` naming the file and the key.

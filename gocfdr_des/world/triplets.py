@@ -2,15 +2,12 @@
 
 from __future__ import annotations
 
-from typing import Literal, NamedTuple
+from typing import NamedTuple
 
-from gocfdr_des.cosim.physics.scenes import HUMAN_BODY, SceneLayout
+from gocfdr_des.vocabulary import RELATIONS, Relation
+from gocfdr_des.world.scenes import HUMAN_BODY, SceneLayout
 
 __all__ = ["RELATIONS", "Relation", "Triplet", "caption_of"]
-
-Relation = Literal["grasped by", "inside", "standing on", "touching", "next to"]
-RELATIONS: tuple[Relation, ...] = ("grasped by", "inside", "standing on", "touching", "next to")
-"""The undirected spatial relations, strongest first (one relation per node pair)."""
 
 
 class Triplet(NamedTuple):

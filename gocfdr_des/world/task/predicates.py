@@ -10,14 +10,14 @@ from __future__ import annotations
 
 import numpy as np
 
-from gocfdr_des.cosim.physics.geometry import (
+from gocfdr_des.world.geometry import (
     body_aabb_m,
     body_collision_geoms,
     geom_aabbs_m,
     tilt_rad,
 )
-from gocfdr_des.cosim.physics.world import World
-from gocfdr_des.cosim.task.specs import Relation
+from gocfdr_des.world.task.specs import Relation
+from gocfdr_des.world.world import World
 
 __all__ = [
     "MAX_TILT_RAD",
