@@ -12,6 +12,7 @@ import signal
 import sys
 from collections.abc import Sequence
 from pathlib import Path
+from typing import Any
 
 from gocfdr_des import __version__
 from gocfdr_des.channel.link_cli import cmd_link
@@ -210,25 +211,24 @@ def _cmd_bench(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
-def build_parser() -> argparse.ArgumentParser:
-    parser = _Parser(prog="gocfdr", description=__doc__.splitlines()[0])
-    parser.add_argument("--version", action="version", version=f"gocfdr-des {__version__}")
-    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+def _add_overrides(p: argparse.ArgumentParser) -> None:
+    """``--set`` and ``--no-limits``, shared by the commands that load scenarios."""
+    p.add_argument(
+        "--set",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="override a dotted YAML key, e.g. channel.uplink.bandwidth='24 MHz'",
+    )
+    p.add_argument(
+        "--no-limits",
+        action="store_true",
+        help="lift the sweep-size, work and memory limits (gocfdr_des.scenario.limits)",
+    )
 
-    def overrides(p: argparse.ArgumentParser) -> None:
-        p.add_argument(
-            "--set",
-            action="append",
-            default=[],
-            metavar="KEY=VALUE",
-            help="override a dotted YAML key, e.g. channel.uplink.bandwidth='24 MHz'",
-        )
-        p.add_argument(
-            "--no-limits",
-            action="store_true",
-            help="lift the sweep-size, work and memory limits (gocfdr_des.scenario.limits)",
-        )
 
+def _add_run_parser(sub: Any) -> None:
+    """``gocfdr run``."""
     p = sub.add_parser("run", help="simulate a scenario and write tables, plots and a report")
     p.add_argument("scenario")
     p.add_argument("--out", required=True, help="output directory")
@@ -263,9 +263,12 @@ def build_parser() -> argparse.ArgumentParser:
         help="write into a non-empty --out that holds no run of this configuration "
         "(files the tool did not write are never deleted)",
     )
-    overrides(p)
+    _add_overrides(p)
     p.set_defaults(func=_cmd_run)
 
+
+def _add_batch_parser(sub: Any) -> None:
+    """``gocfdr batch``."""
     p = sub.add_parser(
         "batch",
         help="run many scenarios into one report tree, cheapest first, with one progress bar",
@@ -289,14 +292,20 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.set_defaults(func=_cmd_batch)
 
+
+def _add_check_parsers(sub: Any) -> None:
+    """``gocfdr validate`` and ``gocfdr schema``."""
     p = sub.add_parser("validate", help="check scenario files without running them")
     p.add_argument("scenario", nargs="+")
-    overrides(p)
+    _add_overrides(p)
     p.set_defaults(func=_cmd_validate)
 
     p = sub.add_parser("schema", help="print the scenario JSON Schema")
     p.set_defaults(func=_cmd_schema)
 
+
+def _add_link_parser(sub: Any) -> None:
+    """``gocfdr link``."""
     p = sub.add_parser(
         "link",
         help="print a link budget (Sec. III-D)",
@@ -324,6 +333,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(func=cmd_link)
 
+
+def _add_folder_parsers(sub: Any) -> None:
+    """The commands that read run folders: ``report``, ``diff``, ``claims``."""
     p = sub.add_parser("report", help="rebuild the report of a run directory from its files")
     p.add_argument("dir")
     p.set_defaults(func=_cmd_report)
@@ -354,6 +366,9 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.set_defaults(func=_cmd_claims)
 
+
+def _add_model_parsers(sub: Any) -> None:
+    """``gocfdr calibration`` and ``gocfdr bench``."""
     p = sub.add_parser(
         "calibration",
         help="the inference calibration groups: fitted MFU/MBU/overhead, fallbacks, and "
@@ -390,6 +405,9 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.set_defaults(func=_cmd_bench)
 
+
+def _add_cosim_parser(sub: Any) -> None:
+    """``gocfdr cosim export-motions``."""
     p = sub.add_parser("cosim", help="co-simulation outputs for other studies")
     cosim = p.add_subparsers(dest="cosim_command", required=True, parser_class=_Parser)
     q = cosim.add_parser(
@@ -403,17 +421,28 @@ def build_parser() -> argparse.ArgumentParser:
     )
     q.set_defaults(func=_cmd_export_motions)
 
+
+def build_parser() -> argparse.ArgumentParser:
+    """The ``gocfdr`` parser: one sub-parser per command."""
+    parser = _Parser(prog="gocfdr", description=__doc__.splitlines()[0])
+    parser.add_argument("--version", action="version", version=f"gocfdr-des {__version__}")
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    for add in (
+        _add_run_parser,
+        _add_batch_parser,
+        _add_check_parsers,
+        _add_link_parser,
+        _add_folder_parsers,
+        _add_model_parsers,
+        _add_cosim_parser,
+    ):
+        add(sub)
+    from gocfdr_des.perception.cli import add_perception_parser
+    from gocfdr_des.perception.profile_cli import add_profile_parser
     from gocfdr_des.slm.cli import add_slm_parser
 
     add_slm_parser(sub)
-
-    from gocfdr_des.perception.cli import add_perception_parser
-
     add_perception_parser(sub)
-
-    # gocfdr profile (measure / project / tabulate)
-    from gocfdr_des.perception.profile_cli import add_profile_parser
-
     add_profile_parser(sub)
     return parser
 

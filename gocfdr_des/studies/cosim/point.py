@@ -89,16 +89,15 @@ def run_episode_row(
     import mujoco
 
     from gocfdr_des.cosim.bridge import CosimEpisode, EpisodeConfig
+    from gocfdr_des.slm.registry import model_strategy
 
     fdr = spec.fdr
     assert spec.cosim is not None and fdr is not None
     config = config or EpisodeConfig.from_spec(spec)
     draws = episode_draws(spec, replication)
-    seed, kind, fault_s = draws.seed, draws.fault_kind, draws.fault_time_s
+    kind = draws.fault_kind
     assert kind is not None
     plan = plans[kind] if plans is not None else framework_plan_for(spec, kind)
-    from gocfdr_des.slm.registry import model_strategy
-
     strategy = model_strategy(spec, kind)
     wall0 = time.perf_counter()
     episode = CosimEpisode(config, plan, draws, record_media=bool(media_dir), strategy=strategy)
@@ -107,7 +106,6 @@ def run_episode_row(
     step0_s = step_timer.duration
     result = episode.run()
     wall_s = time.perf_counter() - wall0
-    t = result.timeline
     if timing is not None:
         timing.update(
             build_s=built_s,
@@ -115,17 +113,30 @@ def run_episode_row(
             real_time_factor=result.sim_time_s / max(wall_s - built_s, 1e-9),
             step_s=step_timer.duration - step0_s,  # inside mj_step (MuJoCo's own timer)
         )
+    row = _episode_row(base, replication, draws, result, rendered=media_dir is not None)
+    row.update(_component_columns(episode, timing))
+    stages = _stage_rows(base, replication, result.timeline)
+    if media_dir and episode.recorder is not None:
+        _write_episode_media(episode.recorder, result.timeline, Path(media_dir), fdr, kind)
+    return row, stages
+
+
+def _episode_row(
+    base: dict[str, Any], replication: int, draws: Any, result: Any, *, rendered: bool
+) -> dict[str, Any]:
+    """The episode's outcome: success, collision and the FDR times since the fault."""
+    t = result.timeline
 
     def since_fault(value: float | None) -> float | None:
         return None if value is None or t.fault_s is None else value - t.fault_s
 
-    row = {
+    return {
         **base,
         "kind": "cosim_episode",
         "replication": replication,
-        "seed": seed,
-        "fault_kind": kind,
-        "fault_at_s": fault_s,
+        "seed": draws.seed,
+        "fault_kind": draws.fault_kind,
+        "fault_at_s": draws.fault_time_s,
         "success": result.success,
         "reasons": "; ".join(result.reasons),
         "collision": t.collision_s is not None,
@@ -143,30 +154,44 @@ def run_episode_row(
         "frames_captured": result.frames_captured,
         "frames_processed": result.frames_processed,
         "proposal": t.proposals[-1] if t.proposals else "",
-        "rendered": media_dir is not None,
+        "rendered": rendered,
     }
+
+
+def _component_columns(episode: Any, timing: dict[str, float] | None) -> dict[str, Any]:
+    """Columns of the optional components an episode ran with: the contours twin, the
+    perception pipeline and a language model in the loop (none: no columns). Their wall
+    times are measurements of this machine and go into ``timing`` only."""
+    columns: dict[str, Any] = {}
     comparison = getattr(episode.recovery, "comparison", None)
     if comparison is not None:  # cosim.twin.geometry: contours (boxes: no columns)
-        row.update(
+        columns.update(
             twin_verifications=comparison.checks,
             twin_disagreements=comparison.disagreements,
             twin_missing_bodies=comparison.missing_bodies,
         )
     if episode.pipeline_graph:  # cosim.scene_graph.source: pipeline (physics: no columns)
         builder = episode.builder
-        row.update(pipeline_runs=builder.runs, pipeline_unknown_labels=builder.unknown_labels)
+        columns.update(pipeline_runs=builder.runs, pipeline_unknown_labels=builder.unknown_labels)
         if timing is not None:  # measured on this machine: the pipeline's wall time
             timing["pipeline_wall_s"] = sum(sum(t.values()) for t in builder.stage_times_s)
             timing["pipeline_runs"] = builder.runs
     log = getattr(episode.recovery, "log", None)
     if log is not None:  # a language model in the loop (gocfdr_des.slm.recovery)
-        row.update(
+        columns.update(
             model_calls=len(log.calls),
             model_invalid=log.invalid,
             model_teacher_fallbacks=log.fallbacks,
         )
         if timing is not None:  # measured on this machine, beside the modelled edge time
             timing["model_generation_s"] = log.generation_s
+    return columns
+
+
+def _stage_rows(base: dict[str, Any], replication: int, t: Any) -> list[dict[str, Any]]:
+    """Every stage of the episode in the FDR DES's categories (Sec. III-E): the detecting
+    frames' steps up to the verdict are detection; the stop command runs beside the
+    recovery and has none of its own."""
 
     def stage_row(r: StageRecord, category: str) -> dict[str, Any]:
         return {
@@ -182,36 +207,32 @@ def run_episode_row(
             "category": category,
         }
 
-    # the FDR DES's categories (Sec. III-E): the detecting frames' steps up to the verdict
-    # are detection; the stop command runs beside the recovery and has none of its own
     stages = [stage_row(r, fdr_category(r.stage, before)) for r, before in t.frame_stages]
     stages += [
         stage_row(r, STOP_CATEGORY if r.stage == "stop_command" else fdr_category(r.stage, False))
         for r in t.stages
     ]
-    if media_dir and episode.recorder is not None:
-        from gocfdr_des.cosim.media import write_media
+    return stages
 
-        events = {
-            k: getattr(t, k)
-            for k in (
-                "fault_s",
-                "verdict_s",
-                "stop_arrival_s",
-                "recovery_start_s",
-                "recovery_end_s",
-                "collision_s",
-            )
-        }
-        stem = f"{fdr.framework}_{fdr.task}_{kind}"
-        write_media(
-            episode.recorder,
-            events,
-            Path(media_dir),
-            stem,
-            f"{fdr.framework} | {fdr.task} | {kind}",
-        )
-    return row, stages
+
+#: the timeline's events a GIF and its keyframes mark
+MEDIA_EVENTS = (
+    "fault_s",
+    "verdict_s",
+    "stop_arrival_s",
+    "recovery_start_s",
+    "recovery_end_s",
+    "collision_s",
+)
+
+
+def _write_episode_media(recorder: Any, t: Any, media_dir: Path, fdr: Any, kind: str) -> None:
+    """The episode's keyframes and GIF, named by framework, task and fault kind."""
+    from gocfdr_des.cosim.media import write_media
+
+    events = {k: getattr(t, k) for k in MEDIA_EVENTS}
+    stem = f"{fdr.framework}_{fdr.task}_{kind}"
+    write_media(recorder, events, media_dir, stem, f"{fdr.framework} | {fdr.task} | {kind}")
 
 
 def simulate_cosim_point(payload: CosimPayload) -> pd.DataFrame:

@@ -259,6 +259,22 @@ def write_cosim_reports(out_dir: str | Path) -> Path:
         summary_markdown(summary),
         f"![success]({files.COSIM_PNG})\n",
     ]
+    sections += _success_sections(runs, summary, manifest)
+    sections += _reconciliation_sections(runs)
+    if "twin_disagreements" in episodes.columns:
+        sections += ["## Digital twin from contours\n", twin_comparison_line(episodes)]
+    sections += _failure_sections(episodes) + _media_sections(media)
+    sections.append(
+        "Wall-clock figures (the real-time factor of the co-simulation) are measurements of "
+        "the machine, not results: `gocfdr bench` prints them (reports/BENCHMARKS.md).\n"
+    )
+    sections.append(environment_section(manifest))
+    runs.write_text(files.REPORT_MD, "\n".join(s for s in sections if s))  # "" = no section
+    return runs.path(files.REPORT_MD)
+
+
+def _success_sections(runs: store.RunStore, summary: pd.DataFrame, manifest: dict) -> list:
+    """GoC's success rate against the baselines' beside the paper's statements."""
     claims = (
         runs.json(files.REFERENCE_JSON).get("success_claims", [])
         if runs.exists(files.REFERENCE_JSON)
@@ -267,57 +283,62 @@ def write_cosim_reports(out_dir: str | Path) -> Path:
     scenario = runs.json(files.SCENARIO_JSON) if runs.exists(files.SCENARIO_JSON) else {}
     information = (scenario.get("cosim") or {}).get("recovery_information", "full_state")
     comparison = success_comparison(summary, claims, information)
-    if comparison:
-        sections += [
-            "## Success rate against the paper's statements\n",
-            "Difference of GoC's success rate from the baseline's, in percentage "
-            "points, per task; the paper column quotes Sec. V-B/V-C. Task-level recovery "
-            f"planners run with `cosim.recovery_information: {information}` "
-            "(`cosim/planners/observations.py`: under `representation` each framework's "
-            "planner rebuilds the scene from its own observation only).\n",
-            paper_warning(manifest),
-            comparison,
-        ]
-    if runs.exists(files.RECONCILIATION_CSV):
-        sections += [
-            "## FDR DES against the co-simulation, category by category\n",
-            "The FDR DES runs every point of this scenario with the same configuration "
-            "(channel, devices, serving, framework settings, replications); both FDR times "
-            "are split by one rule (`vocabulary.fdr_category`: service up to the verdict is "
-            "detection, waiting for a device queueing, then transmission, inference, twin, "
-            "execution; `other` is what no category covers). The DES's recovery-motion "
-            "durations are the ones the committed co-simulation reports measured "
-            "(`fdr.recovery_motions`). Difference = co-simulation minus DES; each cause is "
-            "the rule of `studies/cosim/reconcile.py` for the category, level and framework, "
-            f"with this run's figures. Per task and fault type: `{files.RECONCILIATION_CSV}`.\n",
-            reconciliation_markdown(runs.table(files.RECONCILIATION_CSV)),
-        ]
-    if "twin_disagreements" in episodes.columns:
-        sections += ["## Digital twin from contours\n", twin_comparison_line(episodes)]
+    if not comparison:
+        return []
+    return [
+        "## Success rate against the paper's statements\n",
+        "Difference of GoC's success rate from the baseline's, in percentage "
+        "points, per task; the paper column quotes Sec. V-B/V-C. Task-level recovery "
+        f"planners run with `cosim.recovery_information: {information}` "
+        "(`cosim/planners/observations.py`: under `representation` each framework's "
+        "planner rebuilds the scene from its own observation only).\n",
+        paper_warning(manifest),
+        comparison,
+    ]
+
+
+def _reconciliation_sections(runs: store.RunStore) -> list:
+    """The FDR DES against the co-simulation, category by category ([] without the table)."""
+    if not runs.exists(files.RECONCILIATION_CSV):
+        return []
+    return [
+        "## FDR DES against the co-simulation, category by category\n",
+        "The FDR DES runs every point of this scenario with the same configuration "
+        "(channel, devices, serving, framework settings, replications); both FDR times "
+        "are split by one rule (`vocabulary.fdr_category`: service up to the verdict is "
+        "detection, waiting for a device queueing, then transmission, inference, twin, "
+        "execution; `other` is what no category covers). The DES's recovery-motion "
+        "durations are the ones the committed co-simulation reports measured "
+        "(`fdr.recovery_motions`). Difference = co-simulation minus DES; each cause is "
+        "the rule of `studies/cosim/reconcile.py` for the category, level and framework, "
+        f"with this run's figures. Per task and fault type: `{files.RECONCILIATION_CSV}`.\n",
+        reconciliation_markdown(runs.table(files.RECONCILIATION_CSV)),
+    ]
+
+
+def _failure_sections(episodes: pd.DataFrame) -> list:
+    """Why episodes failed, by reason ([] when none did)."""
     failures = episodes[~episodes["success"].astype(bool)]
-    if len(failures):
-        reasons = failures["reasons"].fillna("").str.split("; ").explode().value_counts()
-        sections += [
-            "## Why episodes failed\n",
-            "\n".join(f"- {count} x {reason}" for reason, count in reasons.items() if reason)
-            + "\n",
-        ]
-    if media:
-        sections.append("## Rendered episodes (replication 0)\n")
-        lines = []
-        for path in media:
-            rel = f"{files.MEDIA_DIR}/{path.name}"
-            lines.append(
-                f"![{path.stem}]({rel})"
-                if path.suffix == ".png"
-                else f"- animation: [{path.name}]({rel})"
-            )
-        # one block, ended by a blank line (a bare "" section would be dropped below)
-        sections.append("\n".join(lines) + "\n")
-    sections.append(
-        "Wall-clock figures (the real-time factor of the co-simulation) are measurements of "
-        "the machine, not results: `gocfdr bench` prints them (reports/BENCHMARKS.md).\n"
-    )
-    sections.append(environment_section(manifest))
-    runs.write_text(files.REPORT_MD, "\n".join(s for s in sections if s))  # "" = no section
-    return runs.path(files.REPORT_MD)
+    if not len(failures):
+        return []
+    reasons = failures["reasons"].fillna("").str.split("; ").explode().value_counts()
+    return [
+        "## Why episodes failed\n",
+        "\n".join(f"- {count} x {reason}" for reason, count in reasons.items() if reason) + "\n",
+    ]
+
+
+def _media_sections(media: list[Path]) -> list:
+    """The rendered keyframes and animations of replication 0 ([] without media)."""
+    if not media:
+        return []
+    lines = []
+    for path in media:
+        rel = f"{files.MEDIA_DIR}/{path.name}"
+        lines.append(
+            f"![{path.stem}]({rel})"
+            if path.suffix == ".png"
+            else f"- animation: [{path.name}]({rel})"
+        )
+    # one block, ended by a blank line (a bare "" section would be dropped below)
+    return ["## Rendered episodes (replication 0)\n", "\n".join(lines) + "\n"]

@@ -314,34 +314,51 @@ def _online_section(online: pd.DataFrame) -> str:
     return markdown_table(header, rows)
 
 
-def write_reports(out_dir: str | Path) -> Path:
-    """Write breakdown.md/.tex, comparison.csv, the figure and report.md into ``out_dir``."""
-    runs = store.RunStore(out_dir)
-    required = [
-        files.BREAKDOWN_CSV,
-        files.SUMMARY_CSV,
-        files.PER_UE_CSV,
-        files.THRESHOLDS_JSON,
-        files.MANIFEST_JSON,
-        files.CURVES_CSV,
-        files.LINK_BUDGET_CSV,
-        files.SAMPLES_PARQUET,
-    ]
-    missing = [name for name in required if not runs.exists(name)]
+REQUIRED_FILES = (
+    files.BREAKDOWN_CSV,
+    files.SUMMARY_CSV,
+    files.PER_UE_CSV,
+    files.THRESHOLDS_JSON,
+    files.MANIFEST_JSON,
+    files.CURVES_CSV,
+    files.LINK_BUDGET_CSV,
+    files.SAMPLES_PARQUET,
+)
+"""The files of a latency run that its report is drawn from."""
+
+
+def _check_complete(runs: store.RunStore, out_dir: str | Path) -> None:
+    missing = [name for name in REQUIRED_FILES if not runs.exists(name)]
     if missing:
         raise ScenarioError(
             f"not a complete run directory: missing {', '.join(missing)} "
             "(run `gocfdr run SCENARIO --out DIR` first)",
             source=str(out_dir),
         )
+
+
+def _read_breakdown(runs: store.RunStore) -> pd.DataFrame:
     breakdown = runs.table(files.BREAKDOWN_CSV)
     breakdown["representation"] = breakdown["representation"].where(
         breakdown["representation"].notna(), None
     )
+    return breakdown
+
+
+def _read_thresholds(runs: store.RunStore) -> dict:
     thresholds = runs.json(files.THRESHOLDS_JSON)
     for key in ("B1_hz", "B2_hz"):
         if key in thresholds and thresholds[key] is None:
             thresholds[key] = math.inf
+    return thresholds
+
+
+def write_reports(out_dir: str | Path) -> Path:
+    """Write breakdown.md/.tex, comparison.csv, the figure and report.md into ``out_dir``."""
+    runs = store.RunStore(out_dir)
+    _check_complete(runs, out_dir)
+    breakdown = _read_breakdown(runs)
+    thresholds = _read_thresholds(runs)
     manifest = runs.json(files.MANIFEST_JSON)
     resolved = runs.json(files.SCENARIO_JSON)  # read once: two sections use it
     curves = runs.table(files.CURVES_CSV)
@@ -405,40 +422,53 @@ def write_reports(out_dir: str | Path) -> Path:
         sections.append(f"![detection latency CDF]({files.CDF_PNG})\n")
     if has_deadline:
         sections.append(f"![deadline-miss probability]({files.DEADLINE_PNG})\n")
-    if runs.exists(files.ONLINE_CSV):
-        online = runs.table(files.ONLINE_CSV)
-        windows = runs.table(files.WINDOWS_CSV)
-        level = resolved["online"]["fault_level"]
-        threshold = thresholds.get("B1_hz" if level == "motion" else "B2_hz")
-        online_timeline(
-            windows,
-            threshold,
-            runs.path(files.ONLINE_PNG),
-            f"{name}: online adaptive offloading (replication 0)",
-        )
-        sections += [
-            "## Online adaptive offloading\n",
-            "Algorithm 1 re-run every decision window on an EWMA bandwidth estimate "
-            "(adaptive) or on the true bandwidth (oracle); fixed policies never switch. "
-            "Extra latency is paired fault by fault against the oracle.\n",
-            _online_section(online) + "\n",
-            f"![online timeline]({files.ONLINE_PNG})\n",
-        ]
+    sections += _online_sections(runs, resolved, thresholds, name)
     if per_ue["ue"].nunique() > 1:
         sections += ["## Per-UE results\n", _per_ue_table(per_ue) + "\n"]
     sections += ["## Frames\n", _frames_table(breakdown) + "\n"]
-    if runs.exists(files.REFERENCE_JSON):
-        reference = runs.json(files.REFERENCE_JSON)
-        comparison = comparison_frame(breakdown, reference, thresholds)
-        runs.write_table(files.COMPARISON_CSV, comparison)
-        sections += [
-            "## Comparison with the paper\n",
-            f"Published values from {reference['source']}; the model column is computed by "
-            "this run.\n",
-            paper_warning(manifest),
-            comparison_markdown(comparison) + "\n",
-        ]
+    sections += _comparison_sections(runs, breakdown, thresholds, manifest)
     sections += ["## Model assumptions\n", ASSUMPTIONS, environment_section(manifest)]
     path = runs.path(files.REPORT_MD)
     runs.write_text(files.REPORT_MD, "\n".join(s for s in sections if s))  # "" = no section
     return path
+
+
+def _online_sections(runs: store.RunStore, resolved: dict, thresholds: dict, name: str) -> list:
+    """The online policy's section and timeline figure ([] without an ``online:`` block)."""
+    if not runs.exists(files.ONLINE_CSV):
+        return []
+    online = runs.table(files.ONLINE_CSV)
+    windows = runs.table(files.WINDOWS_CSV)
+    level = resolved["online"]["fault_level"]
+    threshold = thresholds.get("B1_hz" if level == "motion" else "B2_hz")
+    online_timeline(
+        windows,
+        threshold,
+        runs.path(files.ONLINE_PNG),
+        f"{name}: online adaptive offloading (replication 0)",
+    )
+    return [
+        "## Online adaptive offloading\n",
+        "Algorithm 1 re-run every decision window on an EWMA bandwidth estimate "
+        "(adaptive) or on the true bandwidth (oracle); fixed policies never switch. "
+        "Extra latency is paired fault by fault against the oracle.\n",
+        _online_section(online) + "\n",
+        f"![online timeline]({files.ONLINE_PNG})\n",
+    ]
+
+
+def _comparison_sections(
+    runs: store.RunStore, breakdown: pd.DataFrame, thresholds: dict, manifest: dict
+) -> list:
+    """The comparison with the paper and comparison.csv ([] without reference values)."""
+    if not runs.exists(files.REFERENCE_JSON):
+        return []
+    reference = runs.json(files.REFERENCE_JSON)
+    comparison = comparison_frame(breakdown, reference, thresholds)
+    runs.write_table(files.COMPARISON_CSV, comparison)
+    return [
+        "## Comparison with the paper\n",
+        f"Published values from {reference['source']}; the model column is computed by this run.\n",
+        paper_warning(manifest),
+        comparison_markdown(comparison) + "\n",
+    ]

@@ -80,6 +80,19 @@ def write_sensitivity_report(out_dir: str | Path) -> Path:
     inputs = runs.table(files.SENSITIVITY_INPUTS_CSV)
     meta = runs.json(files.SENSITIVITY_JSON)
     spec = runs.json(files.SCENARIO_JSON)
+    lines = _intro_lines(spec, meta)
+    lines += _input_lines(inputs)
+    lines += _headline_lines(summary)
+    lines += _per_output_lines(summary, table, out)
+    if runs.exists(files.MANIFEST_JSON):
+        lines += ["", environment_section(runs.json(files.MANIFEST_JSON))]
+    path = out / files.REPORT_MD
+    runs.write_text(files.REPORT_MD, "\n".join(lines).rstrip() + "\n")
+    return path
+
+
+def _intro_lines(spec: dict, meta: dict) -> list[str]:
+    """The title, the design and the inputs table's head."""
     method = meta["method"]
     design = (
         f"Morris, {meta['morris']['trajectories']} trajectories on {meta['morris']['levels']} "
@@ -115,12 +128,24 @@ def write_sensitivity_report(out_dir: str | Path) -> Path:
         "| input | nominal | low | high | distribution | note |",
         "|---|---|---|---|---|---|",
     ]
+    return lines
+
+
+def _input_lines(inputs: pd.DataFrame) -> list[str]:
+    """One row per uncertain input."""
+    lines = []
     for _, r in inputs.iterrows():
         note = r["note"] if isinstance(r["note"], str) else ""
         lines.append(
             f"| `{r['input']}` | {_num(r['nominal'])} | {_num(r['low'])} | {_num(r['high'])} | "
             f"{r['distribution']}{' (integer)' if r['integer'] else ''} | {note} |"
         )
+    return lines
+
+
+def _headline_lines(summary: pd.DataFrame) -> list[str]:
+    """The headline outputs against the paper."""
+    lines: list[str] = []
     lines += [
         "",
         "## Headline outputs",
@@ -146,6 +171,12 @@ def write_sensitivity_report(out_dir: str | Path) -> Path:
             f"{_inputs(s['top_inputs'])} | {reach} | "
             f"{_num(s['verified_output'])} |"
         )
+    return lines
+
+
+def _per_output_lines(summary: pd.DataFrame, table: pd.DataFrame, out: Path) -> list[str]:
+    """Per output: its tornado plot, the three largest swings and how close the paper is."""
+    lines: list[str] = []
     lines += ["", "## Per output", ""]
     for i, s in summary.iterrows():
         name = files.tornado_png(i + 1)
@@ -179,8 +210,4 @@ def write_sensitivity_report(out_dir: str | Path) -> Path:
                 f"`{files.SENSITIVITY_EVALUATIONS_CSV}`)."
             )
         lines.append("")
-    if runs.exists(files.MANIFEST_JSON):
-        lines += ["", environment_section(runs.json(files.MANIFEST_JSON))]
-    path = out / files.REPORT_MD
-    runs.write_text(files.REPORT_MD, "\n".join(lines).rstrip() + "\n")
-    return path
+    return lines
