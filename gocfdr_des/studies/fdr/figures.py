@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 
 import matplotlib
 import numpy as np
@@ -80,56 +81,8 @@ def stacked_breakdown(summary: pd.DataFrame, path: Path, title: str) -> None:
     )
     for ax, level, part in zip(axes[0], levels, parts, strict=True):
         x, groups = _bar_positions(part)
-        bottoms = [0.0] * len(part)
-        for category in FDR_CATEGORIES:
-            values = part[f"{category}_mean_s"].fillna(0.0).to_list()
-            ax.bar(
-                x,
-                values,
-                bottom=bottoms,
-                color=CATEGORY_COLOURS[category],
-                label=category.replace("_", " "),
-                width=0.8,
-            )
-            bottoms = [b + v for b, v in zip(bottoms, values, strict=True)]
-        tops = list(bottoms)
-        if "fdr_ci_low_s" in part:
-            # one replication has no interval (NaN or infinite bounds): no bar drawn
-            ci_low_s = part["fdr_ci_low_s"].where(np.isfinite(part["fdr_ci_low_s"]))
-            ci_high_s = part["fdr_ci_high_s"].where(np.isfinite(part["fdr_ci_high_s"]))
-            low = (part["fdr_mean_s"] - ci_low_s).fillna(0.0)
-            high = (ci_high_s - part["fdr_mean_s"]).fillna(0.0)
-            ax.errorbar(
-                x,
-                part["fdr_mean_s"],
-                yerr=[low, high],
-                fmt="none",
-                ecolor="black",
-                capsize=2,
-                lw=0.8,
-            )
-            tops = [max(t, float(h)) for t, h in zip(tops, ci_high_s.fillna(0.0), strict=True)]
-        # headroom for the group names, written inside the top of the panel
-        ax.set_ylim(0, max([*tops, 1e-9]) * 1.22)
-        for index, (first, last, label) in enumerate(groups):
-            ax.annotate(
-                label,
-                ((first + last) / 2, 0.985),
-                xycoords=("data", "axes fraction"),
-                ha="center",
-                va="top",
-                fontsize=7,
-            )
-            if index:
-                ax.axvline(first - (1 + _GROUP_GAP) / 2, color="0.6", lw=0.6, ls="-")
-        names = [row_label(row) for _, row in part.iterrows()]
-        # a name longer than a bar is wide stands upright, so that neighbours never overlap
-        upright = max(len(n) for n in names) > _FLAT_NAME_CHARS
-        ax.set_xticks(x, names, fontsize=7, rotation=90 if upright else 0)
-        ax.set_xlim(-0.7, x[-1] + 0.7)
-        ax.set_ylabel("mean FDR time (s)")
-        ax.set_title(f"{level}-level faults")
-        ax.grid(axis="y", alpha=0.3)
+        tops = _stacked_bars(ax, part, x)
+        _label_panel(ax, part, level, (x, groups), tops)
     handles, labels = axes[0][0].get_legend_handles_labels()
     fig.legend(
         handles,
@@ -144,6 +97,70 @@ def stacked_breakdown(summary: pd.DataFrame, path: Path, title: str) -> None:
     fig.tight_layout()
     fig.savefig(path, bbox_inches="tight")
     plt.close(fig)
+
+
+def _stacked_bars(ax: Any, part: pd.DataFrame, x: list[float]) -> list[float]:
+    """One panel's stacked category bars at ``x`` with the CI of the mean FDR time; the bar
+    tops."""
+    bottoms = [0.0] * len(part)
+    for category in FDR_CATEGORIES:
+        values = part[f"{category}_mean_s"].fillna(0.0).to_list()
+        ax.bar(
+            x,
+            values,
+            bottom=bottoms,
+            color=CATEGORY_COLOURS[category],
+            label=category.replace("_", " "),
+            width=0.8,
+        )
+        bottoms = [b + v for b, v in zip(bottoms, values, strict=True)]
+    tops = list(bottoms)
+    if "fdr_ci_low_s" in part:
+        # one replication has no interval (NaN or infinite bounds): no bar drawn
+        ci_low_s = part["fdr_ci_low_s"].where(np.isfinite(part["fdr_ci_low_s"]))
+        ci_high_s = part["fdr_ci_high_s"].where(np.isfinite(part["fdr_ci_high_s"]))
+        low = (part["fdr_mean_s"] - ci_low_s).fillna(0.0)
+        high = (ci_high_s - part["fdr_mean_s"]).fillna(0.0)
+        ax.errorbar(
+            x,
+            part["fdr_mean_s"],
+            yerr=[low, high],
+            fmt="none",
+            ecolor="black",
+            capsize=2,
+            lw=0.8,
+        )
+        tops = [max(t, float(h)) for t, h in zip(tops, ci_high_s.fillna(0.0), strict=True)]
+    return tops
+
+
+def _label_panel(
+    ax: Any, part: pd.DataFrame, level: str, positions: tuple, tops: list[float]
+) -> None:
+    """Group names inside the panel's top, bar names under it, axes and title
+    (``positions``: the bars' x and groups of :func:`_bar_positions`)."""
+    x, groups = positions
+    # headroom for the group names, written inside the top of the panel
+    ax.set_ylim(0, max([*tops, 1e-9]) * 1.22)
+    for index, (first, last, label) in enumerate(groups):
+        ax.annotate(
+            label,
+            ((first + last) / 2, 0.985),
+            xycoords=("data", "axes fraction"),
+            ha="center",
+            va="top",
+            fontsize=7,
+        )
+        if index:
+            ax.axvline(first - (1 + _GROUP_GAP) / 2, color="0.6", lw=0.6, ls="-")
+    names = [row_label(row) for _, row in part.iterrows()]
+    # a name longer than a bar is wide stands upright, so that neighbours never overlap
+    upright = max(len(n) for n in names) > _FLAT_NAME_CHARS
+    ax.set_xticks(x, names, fontsize=7, rotation=90 if upright else 0)
+    ax.set_xlim(-0.7, x[-1] + 0.7)
+    ax.set_ylabel("mean FDR time (s)")
+    ax.set_title(f"{level}-level faults")
+    ax.grid(axis="y", alpha=0.3)
 
 
 def gantt(trace: pd.DataFrame, path: Path, title: str) -> bool:

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
+from typing import Any
 
 import matplotlib
 
@@ -42,6 +43,32 @@ def latency_vs_bandwidth(
     fig, ax = plt.subplots(figsize=(7.5, 5.6), dpi=150)
     group0 = curves[curves["group"] == curves["group"].min()]
     lo, hi = group0["bandwidth_hz"].min(), group0["bandwidth_hz"].max()
+    _draw_regions(ax, thresholds, lo, hi)
+    for scheme, frame in group0.groupby("scheme", sort=False):
+        ax.plot(
+            frame["bandwidth_hz"] / 1e6,
+            frame["latency_ms"],
+            lw=1.8,
+            color=_SCHEME_COLOURS.get(scheme),
+            label=f"{SCHEME_LABELS.get(scheme, scheme)}",
+        )
+    _draw_des(ax, breakdown, summary)
+    _draw_thresholds(ax, thresholds, lo, hi)
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("Uplink bandwidth (MHz)")
+    ax.set_ylabel("Fault-detection latency (ms)")
+    ax.set_title(title, fontsize=10)
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.14), ncol=3, frameon=False)
+    fig.tight_layout()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path)
+    plt.close(fig)
+
+
+def _draw_regions(ax: Any, thresholds: dict, lo: float, hi: float) -> None:
+    """Algorithm 1's local / hybrid / edge regions within the plotted range."""
     for region in thresholds.get("regions", []):
         start = max(region["from_hz"], lo)
         stop = min(region["to_hz"] if region["to_hz"] is not None else hi, hi)
@@ -54,14 +81,10 @@ def latency_vs_bandwidth(
                 lw=0,
                 label=f"{region['strategy']} region",
             )
-    for scheme, frame in group0.groupby("scheme", sort=False):
-        ax.plot(
-            frame["bandwidth_hz"] / 1e6,
-            frame["latency_ms"],
-            lw=1.8,
-            color=_SCHEME_COLOURS.get(scheme),
-            label=f"{SCHEME_LABELS.get(scheme, scheme)}",
-        )
+
+
+def _draw_des(ax: Any, breakdown: pd.DataFrame, summary: pd.DataFrame | None) -> None:
+    """The DES: its 5-95 % bands when replicated, then its means."""
     des = breakdown[breakdown["stage"] == END_TO_END_STAGE]
     if summary is not None and "p5_ms" in summary and "p95_ms" in summary:
         ends = summary[(summary["stage"] == END_TO_END_STAGE) & (summary["samples"] > 1)]
@@ -86,6 +109,10 @@ def latency_vs_bandwidth(
             color=_SCHEME_COLOURS.get(scheme),
             label=f"DES: {scheme}",
         )
+
+
+def _draw_thresholds(ax: Any, thresholds: dict, lo: float, hi: float) -> None:
+    """B1 and B2 as vertical lines, each labelled beside it."""
     for name, style in (("B1_hz", "--"), ("B2_hz", ":")):
         value = thresholds.get(name)
         if value is not None and math.isfinite(value) and lo <= value <= hi:
@@ -106,17 +133,6 @@ def latency_vs_bandwidth(
                 bbox={"boxstyle": "square,pad=0.15", "fc": "white", "ec": "none", "alpha": 0.85},
                 gid=f"threshold-label-{name[:2]}",
             )
-    ax.set_xscale("log")
-    ax.set_yscale("log")
-    ax.set_xlabel("Uplink bandwidth (MHz)")
-    ax.set_ylabel("Fault-detection latency (ms)")
-    ax.set_title(title, fontsize=10)
-    ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.14), ncol=3, frameon=False)
-    fig.tight_layout()
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path)
-    plt.close(fig)
 
 
 def _select_points(points: list[int], limit: int = 5) -> list[int]:
