@@ -141,13 +141,21 @@ def to_canonical(value: object, dimension: str, *, path: str = "") -> float:
     return finite(converted, value, path=path)
 
 
-def power_dbm(value: object, *, path: str = "") -> float:
-    """A power in dBm from ``"24 dBm"``, ``"-6 dBW"``, ``"0.25 W"`` or a bare number (dBm)."""
+def _bare_number(value: object, *, path: str = "") -> float | None:
+    """``value`` as a bare number (a number, or a string holding only one) in the caller's
+    canonical unit, or ``None`` when it carries a unit."""
     if isinstance(value, int | float) and not isinstance(value, bool):
         return _bare(value, path=path)
     if isinstance(value, str) and _BARE_RE.match(value):
-        value = _bare(float(value), path=path)  # a bare number in a string: same unit
-        return value
+        return _bare(float(value), path=path)  # a bare number in a string: same unit
+    return None
+
+
+def power_dbm(value: object, *, path: str = "") -> float:
+    """A power in dBm from ``"24 dBm"``, ``"-6 dBW"``, ``"0.25 W"`` or a bare number (dBm)."""
+    bare = _bare_number(value, path=path)
+    if bare is not None:
+        return bare
     if isinstance(value, str):
         match = _DB_RE.match(value)
         if match:
@@ -164,11 +172,9 @@ def power_dbm(value: object, *, path: str = "") -> float:
 
 def psd_dbm_per_hz(value: object, *, path: str = "") -> float:
     """A power spectral density in dBm/Hz from ``"-174 dBm/Hz"`` or a bare number (dBm/Hz)."""
-    if isinstance(value, int | float) and not isinstance(value, bool):
-        return _bare(value, path=path)
-    if isinstance(value, str) and _BARE_RE.match(value):
-        value = _bare(float(value), path=path)  # a bare number in a string: same unit
-        return value
+    bare = _bare_number(value, path=path)
+    if bare is not None:
+        return bare
     if isinstance(value, str):
         match = _DB_RE.match(value)
         if match and match.group(3) and match.group(2) in ("dBm", "dBW"):
@@ -181,11 +187,9 @@ def psd_dbm_per_hz(value: object, *, path: str = "") -> float:
 
 def ratio_db(value: object, *, path: str = "") -> float:
     """A ratio in dB from ``"7 dB"`` or a bare number (dB)."""
-    if isinstance(value, int | float) and not isinstance(value, bool):
-        return _bare(value, path=path)
-    if isinstance(value, str) and _BARE_RE.match(value):
-        value = _bare(float(value), path=path)  # a bare number in a string: same unit
-        return value
+    bare = _bare_number(value, path=path)
+    if bare is not None:
+        return bare
     if isinstance(value, str):
         match = _DB_RE.match(value)
         if match and match.group(2) == "dB" and not match.group(3):

@@ -297,6 +297,12 @@ class SharedLink:
                 end_s = min(end_s, now + item.remaining_bits / rate)
         return rates, end_s
 
+    def _bandwidth_at(self, now: float) -> tuple[float, float]:
+        """The bandwidth at ``now`` and the time it next changes (inf: never)."""
+        if self._constant_hz is not None:  # what value_at and next_change_s give
+            return self._constant_hz, math.inf
+        return self.bandwidth.value_at(now), self.bandwidth.next_change_s(now)
+
     def _fading_step(
         self, serving: list[_Active], now: float, max_blocks: int = 24
     ) -> tuple[list[float], list[list[float]], int, float, list[float]] | None:
@@ -309,11 +315,7 @@ class SharedLink:
         in which a transfer scanned so far ends (``last``); every rate and remaining-bits
         update is the same operation on the same values as a scan block by block.
         """
-        if self._constant_hz is not None:  # what value_at and next_change_s give
-            bandwidth_hz, t_change = self._constant_hz, math.inf
-        else:
-            bandwidth_hz = self.bandwidth.value_at(now)
-            t_change = self.bandwidth.next_change_s(now)
+        bandwidth_hz, t_change = self._bandwidth_at(now)
         share_hz, time_share, splits = self._shares(serving, bandwidth_hz)
         for item in serving:
             if item.radio.gains is not None:

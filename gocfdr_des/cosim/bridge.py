@@ -54,7 +54,7 @@ from gocfdr_des.frameworks.serving import CallCost
 from gocfdr_des.results.records import StageRecord
 from gocfdr_des.rng import stream
 from gocfdr_des.sim.frames import Fault
-from gocfdr_des.sim.recovery import Attempt, RecoveryProtocol, execution_record
+from gocfdr_des.sim.recovery import Attempt, execution_record
 from gocfdr_des.sim.ue import CameraTiming
 from gocfdr_des.sim.wiring import UEStreams, camera_phase_s, wire_network
 from gocfdr_des.vocabulary import CHECK_PRIORITY, FAULT_LEVEL
@@ -167,35 +167,12 @@ class CosimEpisode:
         self.horizon_s = config.horizon_s
         self.runner = CoupledRunner(self, nominal_plan(self.world, self.task))
         self.measured = config.measured_for(plan.framework)
-        source = config.scene_graph_source
-        self.pipeline_graph = source is not None and source.runs_pipeline(plan.framework)
-        self.builder: SceneGraphBuilder | PipelineSceneGraphBuilder
-        if source is not None and self.pipeline_graph:  # the real perception pipeline
-            self.builder = PipelineSceneGraphBuilder(
-                self.world,
-                cached_pipeline(source.weights, source.device),
-                source.rate_hz,
-                self.streams.perception,
-                config.camera,
-            )
-        else:
-            self.builder = SceneGraphBuilder(
-                self.world,
-                config.measured_noise[None] if self.measured else config.perception_noise,  # type: ignore[index]
-                self.streams.perception,
-            )
+        self.pipeline_graph, self.builder = self._scene_graph_builder(config, plan)
         layout = self.world.layout
         self.robot_captions = [caption_of(r, layout) for r in layout.robots]
         fault_kind = draws.fault_kind
         self.timeline = EpisodeTimeline(fault_kind, FAULT_LEVEL.get(fault_kind or ""))
-        self.physics_faults: list[PhysicsFault] = []
-        if fault_kind is not None:
-            options: dict[str, Any] = {}
-            if fault_kind == "external_disturbance":
-                options = {"mode": config.disturbance_mode, "dwell_s": config.disturbance_dwell_s}
-            self.physics_faults.append(
-                make_fault(fault_kind, draws.fault_time_s, self.streams.fault_effect, **options)
-            )
+        self.physics_faults = self._physics_faults(config, draws)
         self.des_fault: Fault | None = None
         self.detection: Detection | None = None
         self.context: RecoveryContext | None = None
@@ -209,6 +186,43 @@ class CosimEpisode:
             width, height, fps = config.media_size
             self.recorder = EpisodeRecorder(self.world, width, height, fps)
         self.done = self.env.event()
+        self._mark_contact_geoms()
+        self._wire()
+
+    def _scene_graph_builder(
+        self, config: EpisodeConfig, plan: FrameworkPlan
+    ) -> tuple[bool, SceneGraphBuilder | PipelineSceneGraphBuilder]:
+        """Whether the real perception pipeline makes the scene graphs, and their builder
+        (the pipeline on rendered frames, or the physics state with perception noise)."""
+        source = config.scene_graph_source
+        pipeline_graph = source is not None and source.runs_pipeline(plan.framework)
+        if source is not None and pipeline_graph:  # the real perception pipeline
+            return pipeline_graph, PipelineSceneGraphBuilder(
+                self.world,
+                cached_pipeline(source.weights, source.device),
+                source.rate_hz,
+                self.streams.perception,
+                config.camera,
+            )
+        return pipeline_graph, SceneGraphBuilder(
+            self.world,
+            config.measured_noise[None] if self.measured else config.perception_noise,  # type: ignore[index]
+            self.streams.perception,
+        )
+
+    def _physics_faults(self, config: EpisodeConfig, draws: EpisodeDraws) -> list[PhysicsFault]:
+        """The episode's injected fault, drawn from its own stream (none: a nominal run)."""
+        fault_kind = draws.fault_kind
+        if fault_kind is None:
+            return []
+        options: dict[str, Any] = {}
+        if fault_kind == "external_disturbance":
+            options = {"mode": config.disturbance_mode, "dwell_s": config.disturbance_dwell_s}
+        return [make_fault(fault_kind, draws.fault_time_s, self.streams.fault_effect, **options)]
+
+    def _mark_contact_geoms(self) -> None:
+        """The human's and the robots' collision geoms, and the table of robot-human geom
+        pairs: one lookup per contact in ``check_collision``."""
         self._human_geoms = set(
             body_collision_geoms(
                 self.world.model,
@@ -224,10 +238,8 @@ class CosimEpisode:
         self._is_human[list(self._human_geoms)] = True
         self._is_robot = np.zeros(self.world.model.ngeom, dtype=bool)
         self._is_robot[list(robot_geoms)] = True
-        # geom pair (g1, g2) is a robot-human pair: one lookup per contact in check_collision
         human, robot = self._is_human, self._is_robot
         self._robot_human_pair = (human[:, None] & robot[None, :]) | (robot[:, None] & human)
-        self._wire()
 
     # -- wiring --------------------------------------------------------------------------
     def _wire(self) -> None:
@@ -242,15 +254,7 @@ class CosimEpisode:
             if self._strategy is not None
             else PhysicsRecovery(self, streams.planner, streams.attempt)
         )
-        self.protocol = RecoveryProtocol(
-            env,
-            plan.recovery,
-            net.gpus,
-            net.downlink,
-            net.down_radios,
-            plan.stop_bytes,
-            streams.recovery_costs,
-        )
+        self.protocol = net.recovery_protocol(plan, streams.recovery_costs)
         period_s = plan.check_period_s
         phase_s = camera_phase_s(spec, period_s, streams.camera)
         # measured noise or the pipeline: the graph's errors are the checks' errors

@@ -11,6 +11,8 @@ LLM replans.
 
 from __future__ import annotations
 
+from typing import Any
+
 from gocfdr_des.compute.cards import model_card
 from gocfdr_des.dists import Fixed
 from gocfdr_des.errors import ScenarioError
@@ -82,6 +84,62 @@ def goc_plan(spec: ScenarioSpec) -> FrameworkPlan:
     cfg, task, level = fdr.goc, fdr.task_config, fdr.level
     detection = DetectionModel(spec)
     notes: list[str] = []
+    scheme, steps, sg_text = _goc_detection(spec, detection, notes)
+    serving = EdgeServing(
+        fdr,
+        _check_models(
+            "goc", task_model=cfg.task_model, motion_model=cfg.motion_model, teacher=cfg.teacher
+        ),
+        (spec.camera.width_px, spec.camera.height_px),
+    )
+    rounds, output, verify = _goc_rounds(fdr, serving, sg_text)
+    teacher = None
+    if cfg.teacher:
+        teacher = serving.cost(
+            InferenceCall("teacher", cfg.teacher, rounds[0].call.prompt, rounds[0].call.output)
+        )
+    recovery = RecoveryPlan(
+        rounds=rounds,
+        verify=verify,
+        verification_s=cfg.dt_verification_s,
+        round_success_probability=cfg.round_success_probability,
+        verified_success_probability=cfg.attempt_success_probability.of(level, fdr.fault),
+        unverified_success_probability=(
+            cfg.attempt_success_probability.of(level, fdr.fault)
+            if level == "task"
+            else cfg.round_success_probability
+        ),
+        teacher=teacher,
+        invalid_output_probability=cfg.invalid_output_probability,
+        command_bytes=_bytes(output),
+        execution=cost_distribution(fdr.execution_cost()),
+    )
+    probability, source, false_alarm = _goc_detection_errors(fdr)
+    return FrameworkPlan(
+        framework="goc",
+        level=level,
+        detection_steps=tuple(steps),
+        check_period_s=1.0 / spec.camera.fps_hz,
+        detection_probability=probability,
+        recovery=recovery,
+        stop_bytes=_bytes(fdr.commands.stop_text),
+        per_motion=None,
+        motion_period_s=task.motion_duration_s,
+        scheme=scheme,
+        serving=serving,
+        notes=tuple(notes),
+        detection_source=source,
+        false_alarm_probability=false_alarm,
+    )
+
+
+def _goc_detection(
+    spec: ScenarioSpec, detection: DetectionModel, notes: list[str]
+) -> tuple[str, list, str]:
+    """GoC's detection scheme, its costed steps and the scene graph's text (Sec. IV-C;
+    the 2D-SG ablation, or the full point cloud without edge points)."""
+    fdr = _fdr(spec)
+    cfg, task, level = fdr.goc, fdr.task_config, fdr.level
     if cfg.scene_graph == "2d":
         scheme = "local_2d"
         triplets = prompts.image_plane_triplets(task.triplets)
@@ -111,13 +169,13 @@ def goc_plan(spec: ScenarioSpec) -> FrameworkPlan:
         if level == "task":
             steps = [s for s in steps if s.step.stage != "edge_point_extraction"]
         sg_text = prompts.triplet_text(task.triplets)
-    serving = EdgeServing(
-        fdr,
-        _check_models(
-            "goc", task_model=cfg.task_model, motion_model=cfg.motion_model, teacher=cfg.teacher
-        ),
-        (spec.camera.width_px, spec.camera.height_px),
-    )
+    return scheme, steps, sg_text
+
+
+def _goc_rounds(fdr: Any, serving: EdgeServing, sg_text: str) -> tuple[tuple, str, bool]:
+    """GoC's recovery rounds (a task-level call; motion-level calls re-prompted with the
+    twin's feedback), the command text and whether the twin verifies."""
+    cfg, task, level = fdr.goc, fdr.task_config, fdr.level
     if level == "task":
         output = prompts.task_recovery_output(task, task.recovery_actions[fdr.fault])
         call = InferenceCall(
@@ -140,27 +198,13 @@ def goc_plan(spec: ScenarioSpec) -> FrameworkPlan:
             costs.append(serving.cost(InferenceCall("recovery", cfg.motion_model, prompt, output)))
             feedback.append(prompts.twin_feedback(output))
         rounds = tuple(costs)
-    teacher = None
-    if cfg.teacher:
-        teacher = serving.cost(
-            InferenceCall("teacher", cfg.teacher, rounds[0].call.prompt, rounds[0].call.output)
-        )
-    recovery = RecoveryPlan(
-        rounds=rounds,
-        verify=verify,
-        verification_s=cfg.dt_verification_s,
-        round_success_probability=cfg.round_success_probability,
-        verified_success_probability=cfg.attempt_success_probability.of(level, fdr.fault),
-        unverified_success_probability=(
-            cfg.attempt_success_probability.of(level, fdr.fault)
-            if level == "task"
-            else cfg.round_success_probability
-        ),
-        teacher=teacher,
-        invalid_output_probability=cfg.invalid_output_probability,
-        command_bytes=_bytes(output),
-        execution=cost_distribution(fdr.execution_cost()),
-    )
+    return rounds, output, verify
+
+
+def _goc_detection_errors(fdr: Any) -> tuple[float, str, float]:
+    """GoC's per-check detection probability, its source and the false-alarm probability:
+    assumed, or measured by the 3D-SG network's held-out counts (``fdr.detection``)."""
+    cfg, level = fdr.goc, fdr.level
     probability, source, false_alarm = cfg.detection_probability.of(level, fdr.fault), "", 0.0
     measured = fdr.measured_detection() if cfg.scene_graph == "3d" else None
     if measured is not None:  # the 3D-SG network's held-out counts (fdr.detection)
@@ -169,22 +213,7 @@ def goc_plan(spec: ScenarioSpec) -> FrameworkPlan:
             measured.source,
             measured.false_alarm,
         )
-    return FrameworkPlan(
-        framework="goc",
-        level=level,
-        detection_steps=tuple(steps),
-        check_period_s=1.0 / spec.camera.fps_hz,
-        detection_probability=probability,
-        recovery=recovery,
-        stop_bytes=_bytes(fdr.commands.stop_text),
-        per_motion=None,
-        motion_period_s=task.motion_duration_s,
-        scheme=scheme,
-        serving=serving,
-        notes=tuple(notes),
-        detection_source=source,
-        false_alarm_probability=false_alarm,
-    )
+    return probability, source, false_alarm
 
 
 def _baseline_recovery(

@@ -18,6 +18,7 @@ from typing import Any
 import numpy as np
 
 from gocfdr_des.perception.types import CameraIntrinsics, RgbdFrame
+from gocfdr_des.results import store
 
 __all__ = ["read_frame", "read_npz", "write_json", "write_npz"]
 
@@ -77,7 +78,5 @@ def read_frame(frames_dir: Path, frame_id: str) -> tuple[RgbdFrame, dict[str, An
 
 
 def write_json(path: Path, payload: Any) -> None:
-    """Write ``payload`` as indented JSON (keys in insertion order), atomically."""
-    tmp = path.with_name(path.name + ".tmp")
-    tmp.write_text(json.dumps(payload, indent=1) + "\n", encoding="utf-8")
-    os.replace(tmp, path)
+    """A dataset or weights file: the results store's atomic JSON writer, indent 1."""
+    store.write_json(path, payload, indent=1, null_non_finite=False)

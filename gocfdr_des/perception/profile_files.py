@@ -26,6 +26,8 @@ from typing import Any
 import numpy as np
 import yaml
 
+from gocfdr_des.results import store
+
 PROFILE_YAML = "profile.yaml"
 SAMPLES_DIR = "stage_samples"
 FLOPS_JSON = "flops.json"
@@ -36,7 +38,8 @@ FORMAT_VERSION = 1
 
 
 def write_json(path: Path, data: Any) -> None:
-    path.write_text(json.dumps(data, indent=1, sort_keys=False) + "\n", encoding="utf-8")
+    """A profile file: the results store's atomic JSON writer, indent 1."""
+    store.write_json(path, data, indent=1, null_non_finite=False)
 
 
 def read_json(path: Path) -> Any:

@@ -355,18 +355,7 @@ def run_profile(
     from gocfdr_des.perception.representations import frame_representation_bytes
     from gocfdr_des.perception.weights import load_segnet, load_sgnet
 
-    missing = [n for n in ("segnet.pt", "sgnet.pt") if not (weights / n).is_file()]
-    if missing:
-        raise ScenarioError(
-            f"{weights} has no {', '.join(missing)} (train with gocfdr perception train)",
-            path="--weights",
-        )
-    if device == "cuda" and not torch.cuda.is_available():
-        raise ScenarioError("CUDA is not available on this machine", path="--device")
-    if threads:
-        torch.set_num_threads(threads)
-    elif device == "cpu":
-        torch.set_num_threads(DEFAULT_CPU_THREADS)
+    _check_and_set_threads(weights, device, threads)
     with tempfile.TemporaryDirectory(prefix="gocfdr-profile-") as tmp:
         folder = data or Path(tmp) / "frames"
         dataset_frames = render_frames(folder, resolution, frames, seed)
@@ -414,7 +403,31 @@ def run_profile(
         }
     )
     pf.write_json(out / pf.ACCURACY_JSON, accuracy)
-    lines = [f"profiled {frames} frames at {resolution[0]}x{resolution[1]} on {device}:"]
+    head = f"profiled {frames} frames at {resolution[0]}x{resolution[1]} on {device}:"
+    return "\n".join([head, *_summary_lines(run), f"wrote {out}"])
+
+
+def _check_and_set_threads(weights: Path, device: str, threads: int | None) -> None:
+    """Refuse missing weights or an absent CUDA device, then set torch's threads."""
+    import torch
+
+    missing = [n for n in ("segnet.pt", "sgnet.pt") if not (weights / n).is_file()]
+    if missing:
+        raise ScenarioError(
+            f"{weights} has no {', '.join(missing)} (train with gocfdr perception train)",
+            path="--weights",
+        )
+    if device == "cuda" and not torch.cuda.is_available():
+        raise ScenarioError("CUDA is not available on this machine", path="--device")
+    if threads:
+        torch.set_num_threads(threads)
+    elif device == "cpu":
+        torch.set_num_threads(DEFAULT_CPU_THREADS)
+
+
+def _summary_lines(run: Any) -> list[str]:
+    """Per stage its mean, median and largest time; per representation its mean size."""
+    lines = []
     for stage in STAGES:
         values = np.asarray(run.samples_s[stage]) * 1e3
         lines.append(
@@ -423,8 +436,7 @@ def run_profile(
         )
     for name, values in run.representation_bytes.items():
         lines.append(f"  payload {name:16s} mean {np.mean(values):12.0f} bytes")
-    lines.append(f"wrote {out}")
-    return "\n".join(lines)
+    return lines
 
 
 REPRESENTATION_NOTES = {

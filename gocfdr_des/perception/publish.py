@@ -14,6 +14,7 @@ import json
 import shutil
 from collections import defaultdict
 from pathlib import Path
+from types import SimpleNamespace
 from typing import Any
 
 import numpy as np
@@ -216,7 +217,40 @@ def model_card(
         f1 = ", ".join(f"{r} {_f(c['f1'], 2)}" for r, c in table.items() if c["tp"] + c["fn"])
         faults.append(f"- `{fault}`: {f1 or 'no true relations'}")
     held_seg = heldout["segmentation"]
+    c = SimpleNamespace(
+        summary=summary,
+        accuracy=accuracy,
+        heldout=heldout,
+        flops=flops,
+        manifest=manifest,
+        seg=seg,
+        sg=sg,
+        cfg=cfg,
+        seg_acc=seg_acc,
+        edge=edge,
+        geo=geo,
+        tm=tm,
+        sizes=sizes,
+        splits=splits,
+        kinds=kinds,
+        nodes=nodes,
+        faults=faults,
+        held_seg=held_seg,
+    )
     lines = [
+        *_card_intro(c),
+        *_card_data(c),
+        *_card_networks(c),
+        *_card_training(c),
+        *_card_accuracy(c),
+        *_card_heldout(c),
+    ]
+    return "\n".join(lines)
+
+
+def _card_intro(c: SimpleNamespace) -> list[str]:
+    """The title and what the networks are."""
+    return [
         "# Perception networks: SegNet and SceneGraphNet",
         "",
         "The learned stages of the paper's perception pipeline (Sec. III-B/C):",
@@ -227,6 +261,13 @@ def model_card(
         "`gocfdr perception dataset`. Every figure below is written by",
         "`gocfdr perception publish` from the run's files, `accuracy.json` and `flops.json`.",
         "",
+    ]
+
+
+def _card_data(c: SimpleNamespace) -> list[str]:
+    """The dataset, its splits and the labels."""
+    manifest, splits, cfg = c.manifest, c.splits, c.cfg
+    return [
         "## Data",
         "",
         f"- Dataset: seed {manifest.get('seed')}, resolution {manifest.get('resolution')}, "
@@ -239,6 +280,13 @@ def model_card(
         "  (edge-point attention).",
         "- Inputs: the depth as sent (uint16 mm, with the dataset's depth-noise model).",
         "",
+    ]
+
+
+def _card_networks(c: SimpleNamespace) -> list[str]:
+    """Both networks: size, parameters, FLOPs."""
+    cfg, seg, sg, sizes, flops = c.cfg, c.seg, c.sg, c.sizes, c.flops
+    return [
         "## Networks",
         "",
         f"- **SegNet**: U-Net, levels {cfg['seg_channels']}, input {cfg['seg_width_px']}x"
@@ -258,6 +306,13 @@ def model_card(
         "- FLOPs: `torch.utils.flop_counter.FlopCounterMode` (2 per multiply-add; "
         "element-wise ops, pooling and the bilinear upsampling to the frame are not counted).",
         "",
+    ]
+
+
+def _card_training(c: SimpleNamespace) -> list[str]:
+    """How they were trained, with times and losses."""
+    cfg, summary, seg, sg = c.cfg, c.summary, c.seg, c.sg
+    return [
         "## Training",
         "",
         "```bash",
@@ -292,6 +347,22 @@ def model_card(
         "- Loss curves: `loss_seg.csv`, `loss_sg.csv` (per step), `val_seg.csv`, `val_sg.csv`",
         "  (per epoch).",
         "",
+    ]
+
+
+def _card_accuracy(c: SimpleNamespace) -> list[str]:
+    """Accuracy on the test split."""
+    seg_acc, kinds, nodes, accuracy, faults, edge, geo, tm = (
+        c.seg_acc,
+        c.kinds,
+        c.nodes,
+        c.accuracy,
+        c.faults,
+        c.edge,
+        c.geo,
+        c.tm,
+    )
+    return [
         f"## Accuracy on the test split ({seg_acc['frames']} frames)",
         "",
         f"**Mask IoU** (frame resolution, {seg_acc['instances']} true instances): mean "
@@ -321,6 +392,13 @@ def model_card(
         f"{_f((tm.get('contour_error_mean_m') or 0) * 100, 2)} cm / "
         f"{_f((tm.get('contour_error_max_m') or 0) * 100, 2)} cm.",
         "",
+    ]
+
+
+def _card_heldout(c: SimpleNamespace) -> list[str]:
+    """The held-out sample the tests use, limitations and licence."""
+    held_seg, flops = c.held_seg, c.flops
+    return [
         "## Held-out sample (tests)",
         "",
         f"`heldout/`: {held_seg['frames']} test frames downsampled to "
@@ -346,4 +424,3 @@ def model_card(
         "license.",
         "",
     ]
-    return "\n".join(lines)

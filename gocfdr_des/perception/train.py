@@ -404,6 +404,24 @@ def _fit_summary(fit: _Fit, out: Path, done: bool, frames: int, prep_s: float) -
     }
 
 
+def _graphs(frames: list, split: str, cfg: SGNetConfig, config: TrainConfig) -> list[GraphExample]:
+    """The scene-graph examples of a split's frames (clouds back-projected at the training
+    width, capped per frame from a named stream); frames with fewer than two nodes dropped."""
+    out_graphs = []
+    for k, f in enumerate(tqdm(frames, desc=f"clouds {split}", unit="frame", leave=False)):
+        rng = stream(config.seed, "perception", "train", "sg", "cap", split, k)
+        g = graph_example(
+            f,
+            rng,
+            max_points=config.max_cloud_points,
+            edge_tau_m=cfg.edge_tau_m,
+            stride=max(1, math.ceil(f.intrinsics.width_px / config.cloud_width_px)),
+        )
+        if len(g.labels) >= 2:
+            out_graphs.append(g)
+    return out_graphs
+
+
 def _train_sg(
     cfg: SGNetConfig,
     train_frames: list,
@@ -414,24 +432,9 @@ def _train_sg(
     deadline_s: float | None,
     sig_data: dict[str, Any],
 ) -> dict[str, Any]:
-    def graphs(frames: list, split: str) -> list[GraphExample]:
-        out_graphs = []
-        for k, f in enumerate(tqdm(frames, desc=f"clouds {split}", unit="frame", leave=False)):
-            rng = stream(config.seed, "perception", "train", "sg", "cap", split, k)
-            g = graph_example(
-                f,
-                rng,
-                max_points=config.max_cloud_points,
-                edge_tau_m=cfg.edge_tau_m,
-                stride=max(1, math.ceil(f.intrinsics.width_px / config.cloud_width_px)),
-            )
-            if len(g.labels) >= 2:
-                out_graphs.append(g)
-        return out_graphs
-
     prep_start = time.perf_counter()
-    train_graphs = graphs(train_frames, "train")
-    val_graphs = graphs(val_frames, "val")
+    train_graphs = _graphs(train_frames, "train", cfg, config)
+    val_graphs = _graphs(val_frames, "val", cfg, config)
     prep_s = time.perf_counter() - prep_start
     rel_counts = np.bincount(
         np.concatenate([g.rel[~np.eye(len(g.labels), dtype=bool)] for g in train_graphs]),

@@ -142,6 +142,17 @@ def _t_half_width(std: float, n: int, confidence: float) -> float:
     return student_t_quantile(0.5 * (1.0 + confidence), n - 1) * std / math.sqrt(n)
 
 
+def mean_ci_columns(values: ArrayLike, metric: str, confidence: float = 0.95) -> dict[str, float]:
+    """``{metric}_mean_s`` and its Student t interval ``{metric}_ci_low_s`` /
+    ``{metric}_ci_high_s`` (:func:`mean_ci`), the columns of the summary tables."""
+    ci = mean_ci(values, confidence)
+    return {
+        f"{metric}_mean_s": ci.mean,
+        f"{metric}_ci_low_s": ci.low,
+        f"{metric}_ci_high_s": ci.high,
+    }
+
+
 def mean_ci(values: ArrayLike, confidence: float = 0.95) -> MeanCI:
     """Mean and Student t interval ``mean +/- t_{(1+c)/2, n-1} * s / sqrt(n)``.
 

@@ -41,8 +41,12 @@ def _atomic_write_text(path: Path, text: str) -> None:
         raise
 
 
-def write_json(path: Path, data: Any) -> None:
-    _atomic_write_text(path, json.dumps(_json_safe(data), indent=2, sort_keys=False) + "\n")
+def write_json(path: Path, data: Any, *, indent: int = 2, null_non_finite: bool = True) -> None:
+    """The one JSON writer: ``data`` as indented JSON (keys in insertion order), written
+    atomically; non-finite numbers become ``null`` unless ``null_non_finite`` is false
+    (then JSON's ``NaN`` / ``Infinity``, as the perception files have them)."""
+    payload = _json_safe(data) if null_non_finite else data
+    _atomic_write_text(path, json.dumps(payload, indent=indent, sort_keys=False) + "\n")
 
 
 def read_json(path: Path) -> Any:

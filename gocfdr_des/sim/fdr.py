@@ -225,15 +225,7 @@ def build_fdr_cell(spec: ScenarioSpec, plan: FrameworkPlan, replication: int = 0
     assert net.downlink is not None
     sim = spec.simulation
     cell = FdrCell(env, plan, net.uplink, net.downlink, net.gpus, [], [], [], 0.0, env.event())
-    protocol = RecoveryProtocol(
-        env,
-        plan.recovery,
-        net.gpus,
-        net.downlink,
-        net.down_radios,
-        plan.stop_bytes,
-        stream(spec.seed, "rep", replication, "recovery"),
-    )
+    protocol = net.recovery_protocol(plan, stream(spec.seed, "rep", replication, "recovery"))
     recovery = _ModelledRecovery(cell, protocol, spec.fdr.max_attempts)
     probability = plan.detection_probability
     period_s = plan.check_period_s

@@ -15,6 +15,7 @@ import math
 from collections import deque
 from collections.abc import Callable, Generator
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import simpy
@@ -374,25 +375,7 @@ class UEPipeline:
                 continue
             first = steps[0].step
             if first.is_transfer:
-                costed = steps[0]
-                record = yield from self.link.transfer(self.radio, costed.payload_bytes or 0)
-                if self.on_transfer is not None and record.end_s > record.request_s:
-                    self.on_transfer(record.payload_bytes, record.end_s - record.request_s)
-                if keep:
-                    frame.steps.append(
-                        StageRecord(
-                            frame=frame.index,
-                            stage=first.stage,
-                            location="uplink",
-                            resource=self.link.name,
-                            request_s=record.request_s,
-                            start_s=record.start_s,
-                            end_s=record.end_s,
-                            payload_bytes=costed.payload_bytes,
-                            representation=costed.representation,
-                            ue=self.ue,
-                        )
-                    )
+                yield from self._transfer(frame, steps[0], keep)
                 continue
             location = first.location
             device = self.devices[location]
@@ -431,7 +414,34 @@ class UEPipeline:
                             )
                         )
                     request_s = env.now
-        frame.done_s = env.now
+        self._finish(frame)
+
+    def _transfer(
+        self, frame: Frame, costed: Any, keep: bool
+    ) -> Generator[simpy.Event, object, None]:
+        """One uplink step of ``frame``: the link's transfer, recorded when ``keep``."""
+        record = yield from self.link.transfer(self.radio, costed.payload_bytes or 0)
+        if self.on_transfer is not None and record.end_s > record.request_s:
+            self.on_transfer(record.payload_bytes, record.end_s - record.request_s)
+        if keep:
+            frame.steps.append(
+                StageRecord(
+                    frame=frame.index,
+                    stage=costed.step.stage,
+                    location="uplink",
+                    resource=self.link.name,
+                    request_s=record.request_s,
+                    start_s=record.start_s,
+                    end_s=record.end_s,
+                    payload_bytes=costed.payload_bytes,
+                    representation=costed.representation,
+                    ue=self.ue,
+                )
+            )
+
+    def _finish(self, frame: Frame) -> None:
+        """A frame left the pipeline: free the camera, judge it, start the next one."""
+        frame.done_s = self.env.now
         self.processed += 1
         self.in_flight -= 1
         if self._free is not None and not self._free.triggered:

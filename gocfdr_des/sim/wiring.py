@@ -17,11 +17,13 @@ from gocfdr_des.channel.block_fading import BlockFadingGains
 from gocfdr_des.channel.budget import LinkBudget, link_budget
 from gocfdr_des.channel.pathloss import shadow_fading_sigma_db
 from gocfdr_des.channel.shared_link import Radio, SharedLink
+from gocfdr_des.frameworks.plan import FrameworkPlan
 from gocfdr_des.offloading.scheme_costs import CostedStep
 from gocfdr_des.rng import stream
 from gocfdr_des.scenario.schema import LinkConfig, ScenarioSpec
 from gocfdr_des.sim.frames import Fault, Frame
 from gocfdr_des.sim.gpu_pool import GpuPool
+from gocfdr_des.sim.recovery import RecoveryProtocol
 from gocfdr_des.sim.ue import Admission, CameraTiming, UEPipeline
 
 
@@ -108,6 +110,21 @@ class Network:
     gpus: GpuPool
     up_radios: list[Radio]
     down_radios: list[Radio]
+
+    def recovery_protocol(self, plan: FrameworkPlan, rng: np.random.Generator) -> RecoveryProtocol:
+        """The cell's one recovery protocol on its edge GPUs and downlink (``rng``: the
+        inference times)."""
+        if self.downlink is None:
+            raise ValueError("a recovery protocol needs the network wired with a downlink")
+        return RecoveryProtocol(
+            self.env,
+            plan.recovery,
+            self.gpus,
+            self.downlink,
+            self.down_radios,
+            plan.stop_bytes,
+            rng,
+        )
 
     def pipeline(
         self,

@@ -189,9 +189,6 @@ def _context_at_stop(row: dict[str, Any]):
 
 def evaluate(data: Path, adapter: Path | None, out: Path, config: EvalConfig = EvalConfig()) -> str:
     """Run the evaluation; writes ``results.json``, ``answers.jsonl`` and ``report.md``."""
-    from gocfdr_des.slm.decoding import SchemaConstraint
-    from gocfdr_des.slm.student import load_base
-
     unknown = sorted(set(config.variants) - set(VARIANTS))
     if unknown:
         raise ValueError(
@@ -199,6 +196,36 @@ def evaluate(data: Path, adapter: Path | None, out: Path, config: EvalConfig = E
         )
     out.mkdir(parents=True, exist_ok=True)
     rows = test_prompts(data, config.prompts)
+    answers, generation_s = _generate_variants(rows, adapter, out, config)
+    answers["teacher"] = [{"text": r["output"], "tokens": 0, "wall_s": 0.0} for r in rows]
+    contexts = [_context_at_stop(r) for r in tqdm(rows, desc="contexts at stop", unit="ep")]
+    cache: dict[tuple[int, str], dict[str, Any]] = {}
+    with (out / "answers.jsonl").open("w") as fh:
+        results = {
+            variant: _score_variant(variant, gens, rows, contexts, cache, fh)
+            for variant, gens in answers.items()
+        }
+    summary = {
+        "config": asdict(config),
+        "adapter": str(adapter),
+        "prompts": len(rows),
+        "generation_s": round(generation_s, 1),
+        "results": results,
+    }
+    (out / "results.json").write_text(json.dumps(summary, indent=1))
+    report = _report(summary)
+    (out / "report.md").write_text(report)
+    return report
+
+
+def _generate_variants(
+    rows: list[dict[str, Any]], adapter: Path | None, out: Path, config: EvalConfig
+) -> tuple[dict[str, list[dict[str, Any]]], float]:
+    """Every asked-for variant's answers (the base model and the adapter, each with and
+    without schema-constrained decoding) and the seconds they took, loading aside."""
+    from gocfdr_des.slm.decoding import SchemaConstraint
+    from gocfdr_des.slm.student import load_base
+
     model, tok = load_base()
     constraint = SchemaConstraint(tok, vocab_size=model.config.vocab_size)
     answers: dict[str, list[dict[str, Any]]] = {}
@@ -217,74 +244,63 @@ def evaluate(data: Path, adapter: Path | None, out: Path, config: EvalConfig = E
                 answers[name] = _generate_all(
                     lora, tok, rows, cons, config, out / f"gen_{name}.jsonl"
                 )
-    generation_s = time.perf_counter() - t0
-    answers["teacher"] = [{"text": r["output"], "tokens": 0, "wall_s": 0.0} for r in rows]
-    contexts = [_context_at_stop(r) for r in tqdm(rows, desc="contexts at stop", unit="ep")]
-    cache: dict[tuple[int, str], dict[str, Any]] = {}
-    results: dict[str, Any] = {}
-    with (out / "answers.jsonl").open("w") as fh:
-        for variant, gens in answers.items():
-            counts = {"parses": 0, "schema_valid": 0, "twin_ok": 0, "agree": 0, "success": 0}
-            for k, (row, gen) in enumerate(zip(rows, gens, strict=True)):
-                world, context = contexts[k]
-                check = check_command(world, context, gen["text"])
-                agree = (
-                    check.parses
-                    and check.schema_valid
-                    and list(check.actions) == json.loads(row["output"])["plan"]
-                )
-                success = False
-                if check.valid:
-                    key = (k, json.dumps(list(check.actions)))
-                    if key not in cache:
-                        cache[key] = run_with_command(row, gen["text"])
-                    success = cache[key]["success"]
-                for name, ok in (
-                    ("parses", check.parses),
-                    ("schema_valid", check.schema_valid),
-                    ("twin_ok", check.valid),
-                    ("agree", agree),
-                    ("success", success),
-                ):
-                    counts[name] += int(ok)
-                fh.write(
-                    json.dumps(
-                        {
-                            "variant": variant,
-                            **gen,
-                            "task": row["task"],
-                            "replication": row["replication"],
-                            "check": check.reason,
-                            "agree": agree,
-                            "success": success,
-                        }
-                    )
-                    + "\n"
-                )
-            n = len(rows)
-            results[variant] = {
-                "n": n,
-                **{
-                    name: {"k": c, "rate": c / n, "wilson95": wilson_interval(c, n)}
-                    for name, c in counts.items()
-                },
-                "tokens_per_s": (
-                    sum(g["tokens"] for g in gens) / max(sum(g["wall_s"] for g in gens), 1e-9)
-                )
-                if variant != "teacher"
-                else None,
-            }
-    summary = {
-        "config": asdict(config),
-        "adapter": str(adapter),
-        "prompts": len(rows),
-        "generation_s": round(generation_s, 1),
-        "results": results,
+    return answers, time.perf_counter() - t0
+
+
+def _score_variant(
+    variant: str,
+    gens: list[dict[str, Any]],
+    rows: list[dict[str, Any]],
+    contexts: list,
+    cache: dict[tuple[int, str], dict[str, Any]],
+    fh: Any,
+) -> dict[str, Any]:
+    """One variant's answers checked (parse, schema, twin), compared with the teacher's and
+    executed in physics (each distinct command once, ``cache``); each answer to ``fh``."""
+    counts = {"parses": 0, "schema_valid": 0, "twin_ok": 0, "agree": 0, "success": 0}
+    for k, (row, gen) in enumerate(zip(rows, gens, strict=True)):
+        world, context = contexts[k]
+        check = check_command(world, context, gen["text"])
+        agree = (
+            check.parses
+            and check.schema_valid
+            and list(check.actions) == json.loads(row["output"])["plan"]
+        )
+        success = False
+        if check.valid:
+            key = (k, json.dumps(list(check.actions)))
+            if key not in cache:
+                cache[key] = run_with_command(row, gen["text"])
+            success = cache[key]["success"]
+        for name, ok in (
+            ("parses", check.parses),
+            ("schema_valid", check.schema_valid),
+            ("twin_ok", check.valid),
+            ("agree", agree),
+            ("success", success),
+        ):
+            counts[name] += int(ok)
+        answer = {
+            "variant": variant,
+            **gen,
+            "task": row["task"],
+            "replication": row["replication"],
+            "check": check.reason,
+            "agree": agree,
+            "success": success,
+        }
+        fh.write(json.dumps(answer) + "\n")
+    n = len(rows)
+    return {
+        "n": n,
+        **{
+            name: {"k": c, "rate": c / n, "wilson95": wilson_interval(c, n)}
+            for name, c in counts.items()
+        },
+        "tokens_per_s": (sum(g["tokens"] for g in gens) / max(sum(g["wall_s"] for g in gens), 1e-9))
+        if variant != "teacher"
+        else None,
     }
-    (out / "results.json").write_text(json.dumps(summary, indent=1))
-    report = _report(summary)
-    (out / "report.md").write_text(report)
-    return report
 
 
 def _fmt(entry: dict[str, Any], n: int) -> str:

@@ -143,18 +143,8 @@ def train(
 
     offline()  # nothing below may reach a hub
     import torch
-    from peft import set_peft_model_state_dict
-    from peft.utils import get_peft_model_state_dict
 
-    if device is None:
-        device = "cuda" if torch.cuda.is_available() else "cpu"
-    torch.manual_seed(config.seed)
-    if model is None:
-        from gocfdr_des.slm.student import load_base
-
-        model, tokenizer = load_base(device=device)
-    assert tokenizer is not None
-    model = lora_model(model.to(device), config)
+    device, model, tokenizer = _student(config, device, model, tokenizer)
     rows = load_rows(data / "train.jsonl", config.framework, config.level)
     val_rows = load_rows(data / "val.jsonl", config.framework, config.level)
     if not rows:
@@ -163,36 +153,17 @@ def train(
     val_examples = [encode_example(tokenizer, r, config.max_tokens) for r in val_rows[:16]]
     params = [p for p in model.parameters() if p.requires_grad]
     optimizer = torch.optim.AdamW(params, lr=config.learning_rate)
-    order_rng = stream(config.seed, "slm", "train", "order")
-    order = np.concatenate(
-        [
-            order_rng.permutation(len(examples))
-            for _ in range(config.steps * config.batch_size // len(examples) + 1)
-        ]
-    )
+    order = _batch_order(config, len(examples))
     out.mkdir(parents=True, exist_ok=True)
     ckpt = out / "checkpoint"
     log: list[dict[str, float]] = []
     step, elapsed_prev = 0, 0.0
     if (ckpt / "state.pt").exists():
-        state = torch.load(ckpt / "state.pt", weights_only=False)
-        set_peft_model_state_dict(model, state["adapter"])
-        optimizer.load_state_dict(state["optimizer"])
-        step, log, elapsed_prev = state["step"], state["log"], state["elapsed_s"]
-        torch.set_rng_state(state["torch_rng"])
+        step, log, elapsed_prev = _resume(ckpt, model, optimizer)
 
     def save() -> None:
-        ckpt.mkdir(exist_ok=True)
-        state = {
-            "adapter": get_peft_model_state_dict(model),
-            "optimizer": optimizer.state_dict(),
-            "step": step,
-            "log": log,
-            "elapsed_s": elapsed_prev + time.perf_counter() - start,
-            "torch_rng": torch.get_rng_state(),
-        }
-        torch.save(state, ckpt / "state.tmp")
-        (ckpt / "state.tmp").replace(ckpt / "state.pt")
+        elapsed_s = elapsed_prev + time.perf_counter() - start
+        _save_checkpoint(ckpt, model, optimizer, step=step, log=log, elapsed_s=elapsed_s)
 
     start = time.perf_counter()
     stopped_early = False
@@ -223,7 +194,99 @@ def train(
                 break
     save()
     elapsed_s = elapsed_prev + time.perf_counter() - start
-    for cfg in model.peft_config.values():  # not this machine's path to the wheel
+    _write_adapter_and_loss(out, model, log)
+    summary = {
+        "config": asdict(config),
+        "device": device,
+        "train_rows": len(rows),
+        **_run_figures(log, step, elapsed_s, stopped_early),
+        "val_loss": _eval_loss(model, val_examples, tokenizer.pad_token_id, device),
+        "trainable_params": int(sum(p.numel() for p in params)),
+    }
+    (out / "summary.json").write_text(json.dumps(summary, indent=1))
+    return summary
+
+
+def _student(config: TrainConfig, device: str | None, model: Any, tokenizer: Any) -> tuple:
+    """The device (CUDA when present), and the base model, seeded and wrapped in fresh LoRA
+    adapters, with its tokenizer (SmolLM2-135M-Instruct unless given)."""
+    import torch
+
+    if device is None:
+        device = "cuda" if torch.cuda.is_available() else "cpu"
+    torch.manual_seed(config.seed)
+    if model is None:
+        from gocfdr_des.slm.student import load_base
+
+        model, tokenizer = load_base(device=device)
+    if tokenizer is None:
+        raise ValueError("a model passed to train needs its tokenizer")
+    return device, lora_model(model.to(device), config), tokenizer
+
+
+def _run_figures(
+    log: list[dict[str, float]], step: int, elapsed_s: float, stopped_early: bool
+) -> dict[str, Any]:
+    """Steps, time, speed and the loss at the start and the end of the run."""
+    return {
+        "steps": step,
+        "stopped_early": stopped_early,
+        "train_s": round(elapsed_s, 1),
+        "steps_per_s": round(step / elapsed_s, 4) if elapsed_s > 0 else None,
+        "first_loss": log[0]["loss"] if log else None,
+        "last_loss_mean10": float(np.mean([r["loss"] for r in log[-10:]])) if log else None,
+    }
+
+
+def _batch_order(config: TrainConfig, examples: int) -> np.ndarray:
+    """The example of every batch slot: epochs of seeded permutations, enough for every
+    step (the named stream ``slm / train / order``)."""
+    order_rng = stream(config.seed, "slm", "train", "order")
+    return np.concatenate(
+        [
+            order_rng.permutation(examples)
+            for _ in range(config.steps * config.batch_size // examples + 1)
+        ]
+    )
+
+
+def _resume(ckpt: Path, model: Any, optimizer: Any) -> tuple[int, list, float]:
+    """Restore adapter, optimizer and torch's random state from ``ckpt``; the step, the loss
+    log and the training time so far."""
+    import torch
+    from peft import set_peft_model_state_dict
+
+    state = torch.load(ckpt / "state.pt", weights_only=False)
+    set_peft_model_state_dict(model, state["adapter"])
+    optimizer.load_state_dict(state["optimizer"])
+    torch.set_rng_state(state["torch_rng"])
+    return state["step"], state["log"], state["elapsed_s"]
+
+
+def _save_checkpoint(
+    ckpt: Path, model: Any, optimizer: Any, *, step: int, log: list, elapsed_s: float
+) -> None:
+    """The checkpoint a resumed run starts from, replaced atomically."""
+    import torch
+    from peft.utils import get_peft_model_state_dict
+
+    ckpt.mkdir(exist_ok=True)
+    state = {
+        "adapter": get_peft_model_state_dict(model),
+        "optimizer": optimizer.state_dict(),
+        "step": step,
+        "log": log,
+        "elapsed_s": elapsed_s,
+        "torch_rng": torch.get_rng_state(),
+    }
+    torch.save(state, ckpt / "state.tmp")
+    (ckpt / "state.tmp").replace(ckpt / "state.pt")
+
+
+def _write_adapter_and_loss(out: Path, model: Any, log: list[dict[str, float]]) -> None:
+    """The adapter (naming the base model, not this machine's path to it), the loss per
+    step as CSV and its plot."""
+    for cfg in model.peft_config.values():
         cfg.base_model_name_or_path = BASE_MODEL
     model.save_pretrained(str(out / "adapter"), save_embedding_layers=False)
     with (out / "loss.csv").open("w", newline="") as fh:
@@ -231,21 +294,6 @@ def train(
         writer.writeheader()
         writer.writerows(log)
     plot_loss(out / "loss.csv", out / "loss.png")
-    summary = {
-        "config": asdict(config),
-        "device": device,
-        "train_rows": len(rows),
-        "steps": step,
-        "stopped_early": stopped_early,
-        "train_s": round(elapsed_s, 1),
-        "steps_per_s": round(step / elapsed_s, 4) if elapsed_s > 0 else None,
-        "first_loss": log[0]["loss"] if log else None,
-        "last_loss_mean10": float(np.mean([r["loss"] for r in log[-10:]])) if log else None,
-        "val_loss": _eval_loss(model, val_examples, tokenizer.pad_token_id, device),
-        "trainable_params": int(sum(p.numel() for p in params)),
-    }
-    (out / "summary.json").write_text(json.dumps(summary, indent=1))
-    return summary
 
 
 def plot_loss(csv_path: Path, png_path: Path) -> None:

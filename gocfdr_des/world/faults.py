@@ -226,16 +226,7 @@ class ExternalDisturbance(Fault):
         assert runner.motion is not None  # checked by the caller
         goal = runner.motion.current_goal_m().copy()
         goal[:2] += self.rng.uniform(-HAND_JITTER_M, HAND_JITTER_M, size=2)
-        on_arrive: Callable[[PlanRunner], None] | None = None
-        if self.dwell_s is not None:
-            home_body, home_hand = runner.world.human_pose_m()
-            on_arrive = partial(
-                self._dwell_then_return,
-                dwell_s=self.dwell_s,
-                home_body_m=home_body,
-                home_hand_m=home_hand,
-            )
-        self._walk_to(runner, goal, on_arrive=on_arrive)
+        self._walk_and_dwell(runner, goal)
         self._fire(
             runner, f"human hand moves into the path of {runner.motion.robot} at {goal.round(3)}"
         )

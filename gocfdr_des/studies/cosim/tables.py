@@ -6,7 +6,7 @@ from typing import Any
 
 import pandas as pd
 
-from gocfdr_des.results.statistics import mean_ci, wilson_interval
+from gocfdr_des.results.statistics import mean_ci_columns, wilson_interval
 
 GROUP = ["point", "framework", "task", "level", "variant"]
 
@@ -34,14 +34,7 @@ def cosim_summary(episodes: pd.DataFrame, confidence: float) -> pd.DataFrame:
         for metric in ("fdr", "detection", "stop", "execution"):
             values = pd.to_numeric(group[f"{metric}_s"], errors="coerce").dropna().to_numpy()
             if len(values):
-                ci = mean_ci(values, confidence)
-                row.update(
-                    {
-                        f"{metric}_mean_s": ci.mean,
-                        f"{metric}_ci_low_s": ci.low,
-                        f"{metric}_ci_high_s": ci.high,
-                    }
-                )
+                row.update(mean_ci_columns(values, metric, confidence))
         row["rounds_mean"] = float(group["rounds"].mean())
         row["attempts_mean"] = float(group["attempts"].mean())
         row["sim_time_mean_s"] = float(group["sim_time_s"].mean())

@@ -17,7 +17,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from gocfdr_des.results.statistics import mean_ci, wilson_interval
+from gocfdr_des.results.statistics import mean_ci_columns, wilson_interval
 from gocfdr_des.vocabulary import END_TO_END_STAGE, FDR_CATEGORIES
 
 LABELS = ["point", "framework", "task", "fault_type", "level", "variant", "scheme"]
@@ -58,12 +58,9 @@ def fdr_summary(faults: pd.DataFrame, points: pd.DataFrame, confidence: float) -
             column = "recovery_s" if metric == "recovery" else f"{metric}_s"
             values = done[column].dropna().to_numpy(float)
             if len(values):
-                ci = mean_ci(values, confidence)
+                row.update(mean_ci_columns(values, metric, confidence))
                 row.update(
                     {
-                        f"{metric}_mean_s": ci.mean,
-                        f"{metric}_ci_low_s": ci.low,
-                        f"{metric}_ci_high_s": ci.high,
                         f"{metric}_p50_s": float(np.median(values)),
                         f"{metric}_p95_s": float(np.quantile(values, 0.95)),
                     }
