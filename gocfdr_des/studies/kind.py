@@ -10,7 +10,6 @@ from typing import Any
 import pandas as pd
 
 from gocfdr_des.scenario.loader import Scenario
-from gocfdr_des.scenario.schema import ScenarioSpec
 from gocfdr_des.studies.executors import Task
 
 
@@ -18,7 +17,9 @@ from gocfdr_des.studies.executors import Task
 class StudyKind:
     """One kind of study, as registered in :data:`gocfdr_des.studies.registry.STUDY_KINDS`.
 
-    ``matches(spec)`` recognises the kind's scenarios (exactly one kind matches a spec);
+    ``section`` is the scenario section that declares the kind (``None``: the kind of a
+    scenario without a study section; :data:`gocfdr_des.studies.registry.STUDY_SECTIONS`
+    orders the sections, outermost first);
     ``tasks(scenario, out_dir)`` lists the point tasks in the order they should run;
     ``point(payload)`` simulates one point into tidy rows (it runs in the workers);
     ``tables(scenario, rows, points)`` turns the rows of every point (in point order) and
@@ -28,7 +29,7 @@ class StudyKind:
     """
 
     name: str
-    matches: Callable[[ScenarioSpec], bool]
+    section: str | None
     tasks: Callable[[Scenario, Path | None], list[Task]]
     point: Callable[[Any], pd.DataFrame]
     tables: Callable[[Scenario, pd.DataFrame, pd.DataFrame], Any]
@@ -39,9 +40,8 @@ class StudyKind:
 
 
 @dataclass
-class FdrRunResult:
-    """Tables of an FDR run (``summary``, ``breakdown``, ``calls``, ``faults``, ``trace``,
-    ``comparison``) or of a co-simulation run (``episodes``, ``stages``, ``summary``)."""
+class TablesResult:
+    """The named tables of a run (``summary`` among them) and where they were written."""
 
     tables: dict[str, pd.DataFrame]
     out_dir: Path | None = None
@@ -50,6 +50,33 @@ class FdrRunResult:
     def summary(self) -> pd.DataFrame:
         return self.tables["summary"]
 
+
+@dataclass
+class FdrRunResult(TablesResult):
+    """Tables of an FDR run: ``summary``, ``breakdown``, ``calls``, ``faults``, ``trace``,
+    ``comparison``."""
+
     @property
     def breakdown(self) -> pd.DataFrame:
-        return self.tables.get("breakdown", self.tables.get("episodes"))
+        return self.tables["breakdown"]
+
+
+@dataclass
+class CosimRunResult(TablesResult):
+    """Tables of a co-simulation run: ``episodes``, ``stages``, ``summary``,
+    ``reconciliation``."""
+
+    @property
+    def episodes(self) -> pd.DataFrame:
+        return self.tables["episodes"]
+
+    @property
+    def breakdown(self) -> pd.DataFrame:
+        """The episodes: the co-simulation's rows, one per episode."""
+        return self.episodes
+
+
+@dataclass
+class SensitivityRunResult(TablesResult):
+    """Tables of a sensitivity analysis: the evaluations, the sensitivity table, the
+    outputs' summary and the inputs."""

@@ -1,7 +1,11 @@
 """The registered study kinds, and which kind a scenario or a run directory is.
 
-Adding a kind is one folder ``studies/<kind>/`` with a ``kind.py`` defining ``KIND`` and one
-line here.
+A kind declares the scenario section that states it (``StudyKind.section``); a scenario is
+of the kind of its outermost study section (:data:`STUDY_SECTIONS`), or of the kind with
+no section when it has none. Adding a kind is one folder ``studies/<kind>/`` with a
+``kind.py`` defining ``KIND``, one line in :data:`STUDY_KINDS` and, for a new section, its
+place in :data:`STUDY_SECTIONS` (and the section in the scenario schema);
+``tests/unit/test_study_registry.py`` registers a toy kind that way.
 """
 
 from __future__ import annotations
@@ -26,13 +30,23 @@ STUDY_KINDS: dict[str, StudyKind] = {
 }
 DEFAULT_KIND = "latency"  # what a run directory whose manifest names no kind is
 
+STUDY_SECTIONS: tuple[str, ...] = ("sensitivity", "cosim", "fdr")
+"""The scenario sections that state a study kind, outermost first: a sensitivity analysis
+wraps the study it perturbs, a co-simulation runs the FDR points in physics."""
+
+
+def study_section(spec: ScenarioSpec) -> str | None:
+    """The outermost study section ``spec`` has (``None``: none of them)."""
+    return next((s for s in STUDY_SECTIONS if getattr(spec, s, None) is not None), None)
+
 
 def kind_of(spec: ScenarioSpec) -> StudyKind:
-    """The one study kind whose ``matches`` recognises ``spec``."""
-    found = [kind for kind in STUDY_KINDS.values() if kind.matches(spec)]
+    """The one study kind declared by ``spec``'s outermost study section."""
+    section = study_section(spec)
+    found = [kind for kind in STUDY_KINDS.values() if kind.section == section]
     if len(found) != 1:
         names = ", ".join(kind.name for kind in found) or "none"
-        raise RuntimeError(f"a scenario must match exactly one study kind, not {names}")
+        raise RuntimeError(f"section {section!r} must declare exactly one study kind, not {names}")
     return found[0]
 
 

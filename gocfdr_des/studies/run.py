@@ -19,12 +19,12 @@ from gocfdr_des.results.point_store import PointStore
 from gocfdr_des.scenario.loader import Scenario, load_scenario
 from gocfdr_des.studies import sweep
 from gocfdr_des.studies.executors import run_tasks
-from gocfdr_des.studies.kind import FdrRunResult, StudyKind
+from gocfdr_des.studies.kind import StudyKind, TablesResult
 from gocfdr_des.studies.latency.kind import RunResult
 from gocfdr_des.studies.preflight import preflight
 from gocfdr_des.studies.registry import kind_of
 
-__all__ = ["FdrRunResult", "RunResult", "run"]
+__all__ = ["RunResult", "TablesResult", "run"]
 
 
 def run(
@@ -39,7 +39,7 @@ def run(
     resume: bool = False,
     limits: bool = True,
     force: bool = False,
-) -> RunResult | FdrRunResult:
+) -> RunResult | TablesResult:
     """Simulate every sweep point; write the kind's tables, thresholds and reports.
 
     ``executor`` is ``serial``, ``processes`` (the default; one worker per core unless
@@ -85,7 +85,7 @@ def _run(
     point_store: PointStore | None,
     executor: str,
     options: dict[str, Any],
-) -> RunResult | FdrRunResult:
+) -> RunResult | TablesResult:
     out = folder.out if folder is not None else None
     tasks = kind.tasks(scenario, out)
     chosen = "serial" if executor == "processes" and len(tasks) == 1 else executor

@@ -1,16 +1,21 @@
-"""The study-kind registry: each scenario matches exactly one kind, and a run directory's
-manifest names the kind that rebuilds its report."""
+"""The study-kind registry: a scenario's outermost study section declares its kind, a run
+directory's manifest names the kind that rebuilds its report, and a new kind registered as
+the registry's docstring says runs through the one skeleton."""
 
 from __future__ import annotations
 
 import json
 from pathlib import Path
 
+import pandas as pd
 import pytest
 
 from gocfdr_des.results import files
+from gocfdr_des.results.store import RunStore
 from gocfdr_des.scenario.loader import load_scenario
-from gocfdr_des.studies.registry import STUDY_KINDS, kind_of, kind_of_run
+from gocfdr_des.studies.executors import Task
+from gocfdr_des.studies.kind import StudyKind, TablesResult
+from gocfdr_des.studies.registry import STUDY_KINDS, kind_of, kind_of_run, study_section
 
 SCENARIOS = Path(__file__).resolve().parents[2] / "scenarios"
 
@@ -34,7 +39,7 @@ def test_registry_names_every_kind() -> None:
 def test_kind_of_scenario(path: str, expected: str) -> None:
     spec = load_scenario(SCENARIOS / path).spec
     assert kind_of(spec).name == expected
-    assert [k.name for k in STUDY_KINDS.values() if k.matches(spec)] == [expected]
+    assert [k.name for k in STUDY_KINDS.values() if k.section == study_section(spec)] == [expected]
 
 
 @pytest.mark.parametrize("kind", ["latency", "fdr", "cosim"])
@@ -60,3 +65,50 @@ def test_the_report_batch_runs_the_fast_tables_first_and_the_cosimulation_last()
     kinds = [kind_of(s.spec).name for s in planned_order(scenarios)]
     assert kinds == sorted(kinds, key=["latency", "fdr", "sensitivity", "cosim"].index)
     assert kinds[0] == "latency" and kinds[-1] == "cosim"
+
+
+def _toy_point(payload: dict) -> pd.DataFrame:
+    return pd.DataFrame({"point": [payload["point"]], "value_s": [payload["point"] * 0.5]})
+
+
+def _toy_tasks(scenario, out_dir):
+    return [Task(p.index, f"toy-{p.index:03d}", {"point": p.index}) for p in scenario.points]
+
+
+def _toy_report(out: Path) -> Path:
+    summary = pd.read_csv(out / "summary.csv")
+    path = out / "report.md"
+    path.write_text(f"# toy\n\n{len(summary)} points, total {summary['value_s'].sum()} s\n")
+    return path
+
+
+def _toy_write(scenario, result, out: Path) -> None:
+    RunStore(out).write_table("summary.csv", result.summary)
+
+
+TOY = StudyKind(
+    name="toy",
+    section="fdr",  # a toy stands in for the kind of the fdr section
+    tasks=_toy_tasks,
+    point=_toy_point,
+    tables=lambda scenario, rows, points: TablesResult({"summary": rows}),
+    write=_toy_write,
+    report=_toy_report,
+)
+
+
+def test_a_registered_toy_kind_runs_through_the_one_skeleton(tmp_path, monkeypatch) -> None:
+    from gocfdr_des import run
+    from gocfdr_des.studies.registry import write_report
+
+    monkeypatch.delitem(STUDY_KINDS, "fdr")
+    monkeypatch.setitem(STUDY_KINDS, "toy", TOY)
+    scenario = load_scenario(SCENARIOS / "paper" / "fdr_ablation_sg.yaml", ["replications.count=1"])
+    assert kind_of(scenario.spec) is TOY
+    result = run(scenario, tmp_path / "out", executor="serial", progress=False)
+    assert isinstance(result, TablesResult)
+    assert list(result.summary["point"]) == [p.index for p in scenario.points]
+    manifest = json.loads((tmp_path / "out" / files.MANIFEST_JSON).read_text())
+    assert manifest["kind"] == "toy" and kind_of_run(tmp_path / "out") is TOY
+    (tmp_path / "out" / "report.md").unlink()
+    assert write_report(tmp_path / "out").read_text().startswith("# toy")

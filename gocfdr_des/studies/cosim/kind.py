@@ -21,7 +21,6 @@ import pandas as pd
 from gocfdr_des.results import files
 from gocfdr_des.results.store import RunStore
 from gocfdr_des.scenario.loader import Scenario
-from gocfdr_des.scenario.schema import ScenarioSpec
 from gocfdr_des.studies import sweep
 from gocfdr_des.studies.cosim.motions import motion_samples, write_motion_files
 from gocfdr_des.studies.cosim.point import CosimPayload, simulate_cosim_point
@@ -29,12 +28,7 @@ from gocfdr_des.studies.cosim.reconcile import cosim_categories, des_categories,
 from gocfdr_des.studies.cosim.report import write_cosim_reports
 from gocfdr_des.studies.cosim.tables import cosim_breakdown, cosim_summary
 from gocfdr_des.studies.executors import Task
-from gocfdr_des.studies.kind import FdrRunResult, StudyKind
-
-
-def matches(spec: ScenarioSpec) -> bool:
-    """A scenario with both an ``fdr`` and a ``cosim`` section."""
-    return spec.fdr is not None and spec.cosim is not None
+from gocfdr_des.studies.kind import CosimRunResult, StudyKind
 
 
 def render_points(scenario: Scenario) -> set[int]:
@@ -74,13 +68,13 @@ def tasks(scenario: Scenario, out_dir: Path | None) -> list[Task]:
     return sorted(found, key=lambda t: not (t.payload.render and t.payload.first == 0))
 
 
-def result_tables(scenario: Scenario, rows: pd.DataFrame, points: pd.DataFrame) -> FdrRunResult:
+def result_tables(scenario: Scenario, rows: pd.DataFrame, points: pd.DataFrame) -> CosimRunResult:
     """Episodes (with the point columns), stages and the per-point summary."""
     episodes = rows[rows["kind"] == "cosim_episode"].dropna(axis=1, how="all")
     episodes = episodes.merge(points, on="point", how="left").reset_index(drop=True)
     stages = rows[rows["kind"] == "cosim_stage"].dropna(axis=1, how="all").reset_index(drop=True)
     cosim = cosim_categories(episodes, stages)
-    return FdrRunResult(
+    return CosimRunResult(
         {
             "episodes": episodes,
             "stages": stages,
@@ -90,7 +84,7 @@ def result_tables(scenario: Scenario, rows: pd.DataFrame, points: pd.DataFrame) 
     )
 
 
-def write(scenario: Scenario, result: FdrRunResult, out_dir: Path) -> None:
+def write(scenario: Scenario, result: CosimRunResult, out_dir: Path) -> None:
     """Write the episode, summary, stage and breakdown tables and ``thresholds.json``."""
     runs = RunStore(out_dir)
     tables = result.tables
@@ -107,7 +101,7 @@ def write(scenario: Scenario, result: FdrRunResult, out_dir: Path) -> None:
 
 KIND = StudyKind(
     name="cosim",
-    matches=matches,
+    section="cosim",
     tasks=tasks,
     point=simulate_cosim_point,
     tables=result_tables,

@@ -17,7 +17,6 @@ from gocfdr_des.results import files
 from gocfdr_des.results.store import RunStore
 from gocfdr_des.scenario.loader import Scenario
 from gocfdr_des.scenario.reference import load_reference
-from gocfdr_des.scenario.schema import ScenarioSpec
 from gocfdr_des.studies import sweep
 from gocfdr_des.studies.executors import Task
 from gocfdr_des.studies.fdr import tables as fdr_tables
@@ -25,11 +24,6 @@ from gocfdr_des.studies.fdr.point import simulate_fdr_point
 from gocfdr_des.studies.fdr.report import write_fdr_reports
 from gocfdr_des.studies.kind import FdrRunResult, StudyKind
 from gocfdr_des.studies.sweep import PointPayload
-
-
-def matches(spec: ScenarioSpec) -> bool:
-    """A scenario with an ``fdr`` section and no ``cosim`` or ``sensitivity`` section."""
-    return spec.fdr is not None and spec.cosim is None and spec.sensitivity is None
 
 
 def tasks(scenario: Scenario, out_dir: Path | None) -> list[Task]:
@@ -78,7 +72,7 @@ def write(scenario: Scenario, result: FdrRunResult, out_dir: Path) -> None:
 
 KIND = StudyKind(
     name="fdr",
-    matches=matches,
+    section="fdr",
     tasks=tasks,
     point=simulate_fdr_point,
     tables=result_tables,

@@ -46,11 +46,6 @@ class RunResult:
     out_dir: Path | None = None
 
 
-def matches(spec: ScenarioSpec) -> bool:
-    """A scenario without an ``fdr`` (or ``sensitivity``) section is a latency sweep."""
-    return spec.fdr is None and spec.sensitivity is None
-
-
 def tasks(scenario: Scenario, out_dir: Path | None) -> list[Task]:
     """One task per point and scheme (keyed ``point-NNNNN-<scheme>``, indexed in point and
     scheme order, so the rows come back as the whole point's would), costliest first.
@@ -147,7 +142,7 @@ def write(scenario: Scenario, result: RunResult, out_dir: Path) -> None:
 
 KIND = StudyKind(
     name="latency",
-    matches=matches,
+    section=None,
     tasks=tasks,
     point=simulate_point,
     tables=result_tables,

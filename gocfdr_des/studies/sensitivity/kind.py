@@ -13,7 +13,6 @@ plots and ``report.md``.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 from pathlib import Path
 
 import pandas as pd
@@ -22,9 +21,8 @@ from gocfdr_des.errors import ScenarioError
 from gocfdr_des.results import files
 from gocfdr_des.results.store import RunStore
 from gocfdr_des.scenario.loader import Scenario
-from gocfdr_des.scenario.schema import ScenarioSpec
 from gocfdr_des.studies.executors import Task
-from gocfdr_des.studies.kind import FdrRunResult, StudyKind
+from gocfdr_des.studies.kind import SensitivityRunResult, StudyKind
 from gocfdr_des.studies.sensitivity import analysis, design
 from gocfdr_des.studies.sensitivity.outputs import (
     EvaluationPayload,
@@ -32,10 +30,6 @@ from gocfdr_des.studies.sensitivity.outputs import (
     evaluate,
 )
 from gocfdr_des.studies.sensitivity.report import write_sensitivity_report
-
-
-def matches(spec: ScenarioSpec) -> bool:
-    return spec.sensitivity is not None
 
 
 def output_names(scenario: Scenario) -> tuple[str, ...]:
@@ -83,12 +77,9 @@ def tasks(scenario: Scenario, out_dir: Path | None) -> list[Task]:
     return [Task(e.index, f"eval-{e.index:05d}", _payload(scenario, e, names)) for e in found]
 
 
-@dataclass
-class _Result(FdrRunResult):
-    pass
-
-
-def result_tables(scenario: Scenario, rows: pd.DataFrame, points: pd.DataFrame) -> _Result:
+def result_tables(
+    scenario: Scenario, rows: pd.DataFrame, points: pd.DataFrame
+) -> SensitivityRunResult:
     spec = scenario.spec
     config = spec.sensitivity
     assert config is not None
@@ -142,12 +133,12 @@ def result_tables(scenario: Scenario, rows: pd.DataFrame, points: pd.DataFrame) 
             for r in ranges
         ]
     )
-    return _Result(
+    return SensitivityRunResult(
         {"sensitivity": table, "outputs": summary, "evaluations": table_wide, "inputs": inputs}
     )
 
 
-def write(scenario: Scenario, result: _Result, out_dir: Path) -> None:
+def write(scenario: Scenario, result: SensitivityRunResult, out_dir: Path) -> None:
     runs = RunStore(out_dir)
     config = scenario.spec.sensitivity
     assert config is not None
@@ -174,7 +165,7 @@ def write(scenario: Scenario, result: _Result, out_dir: Path) -> None:
 
 KIND = StudyKind(
     name="sensitivity",
-    matches=matches,
+    section="sensitivity",
     tasks=tasks,
     point=evaluate,
     tables=result_tables,
