@@ -14,7 +14,7 @@ from gocfdr_des.world.task.success import SETTLE_S
 from gocfdr_des.world.triplets import Triplet
 
 if TYPE_CHECKING:
-    from gocfdr_des.cosim.bridge import CosimEpisode
+    from gocfdr_des.cosim.episode_host import EpisodeHost
 
 __all__ = ["CoupledRunner"]
 
@@ -32,7 +32,7 @@ class CoupledRunner(PlanRunner):
     until the place motion of that object opens the gripper at its release pose.
     """
 
-    def __init__(self, episode: CosimEpisode, plan: list[PlanStep]) -> None:
+    def __init__(self, episode: EpisodeHost, plan: list[PlanStep]) -> None:
         super().__init__(episode.world, plan, SimPyClock(episode.env))
         self.episode = episode
         self.recovery: Proposal | None = None

@@ -38,7 +38,7 @@ from gocfdr_des.sim.recovery import Attempt, RecoveryProtocol, Verdict
 from gocfdr_des.world.scenes import HUMAN_BODY, HUMAN_HAND_BODY
 
 if TYPE_CHECKING:
-    from gocfdr_des.cosim.bridge import CosimEpisode
+    from gocfdr_des.cosim.episode_host import EpisodeHost
 
 
 @dataclass
@@ -56,7 +56,7 @@ class PhysicsRecovery:
 
     def __init__(
         self,
-        episode: CosimEpisode,
+        episode: EpisodeHost,
         planner_rng: np.random.Generator,
         attempt_rng: np.random.Generator,
     ):
