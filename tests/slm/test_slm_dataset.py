@@ -7,7 +7,7 @@ import json
 
 import pytest
 
-from gocfdr_des.slm.dataset import SPLITS, DatasetConfig, build_dataset, split_of
+from gocfdr_des.slm.dataset import SPLITS, DatasetConfig, assign_split, build_dataset
 
 pytestmark = pytest.mark.slow  # one co-simulated episode
 
@@ -23,7 +23,7 @@ def test_one_episode_dataset_is_deterministic_and_resumes(tmp_path, monkeypatch)
     ]
     assert {r["framework"] for r in rows} == {"goc", "spatial_constraint", "textual_constraint"}
     assert all(set(r) >= {"instruction", "input", "output"} for r in rows)
-    assert all(r["split"] == split_of(r["scene_seed"], config) for r in rows)
+    assert all(r["split"] == assign_split(r, config) for r in rows)
     goc = next(r for r in rows if r["framework"] == "goc")
     assert "### Scene graph" in goc["instruction"] and json.loads(goc["output"])["plan"]
     episode = next((tmp_path / "a" / "episodes").iterdir())

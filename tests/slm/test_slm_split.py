@@ -11,7 +11,16 @@ import pytest
 
 from gocfdr_des.cosim.episode_draws import episode_draws
 from gocfdr_des.rng import stream
-from gocfdr_des.slm.dataset import SPLITS, DatasetConfig, build_dataset, point_spec, split_of
+from gocfdr_des.slm.dataset import (
+    SCENE_SPLITS,
+    SPLITS,
+    DatasetConfig,
+    build_dataset,
+    point_spec,
+    scene_templates,
+    split_of,
+)
+from gocfdr_des.slm.instructions import HELD_OUT, TEMPLATES
 
 SEEDS = 4000
 """Scene seeds drawn for the fraction check: a split's count then has a binomial standard
@@ -51,7 +60,7 @@ def test_split_fractions_give_splits_of_the_stated_sizes(config):
     binomial standard deviations of fraction x scenes (and no split is empty)."""
     seeds = stream(0, "test", "slm", "scene_seeds").integers(2**31, size=SEEDS)
     counts = Counter(split_of(int(s), config) for s in seeds)
-    assert set(counts) == set(SPLITS)
+    assert set(counts) == set(SCENE_SPLITS)
     _within_binomial(counts, _shares(config), SEEDS, sigmas=4.5)
 
 
@@ -63,7 +72,7 @@ def test_the_default_dataset_fills_every_split():
     seeds = _default_scene_seeds(config)
     assert len(set(seeds)) == len(seeds)  # one scene per replication
     counts = Counter(split_of(s, config) for s in seeds)
-    assert all(counts[s] > 0 for s in SPLITS), dict(counts)
+    assert all(counts[s] > 0 for s in SCENE_SPLITS), dict(counts)
     _within_binomial(counts, _shares(config), len(seeds), sigmas=3.0)
 
 
@@ -79,17 +88,26 @@ def test_every_row_is_written_to_exactly_its_split(tmp_path, monkeypatch):
     for rep, seed in enumerate(_default_scene_seeds(config)):
         rows = [
             {
-                "id": f"{rep}/{k}",
+                "id": f"{rep}/{k}/{template}",
                 "scene_seed": seed,
+                "task": "workpiece_sorting",
+                "template": template,
                 "framework": "goc",
                 "level": "task",
-                "instruction": "prompt",
+                "instruction": f"prompt {rep} {k} {template}",
                 "input": "",
                 "output": "{}",
             }
             for k in range(2)
+            for template in range(len(TEMPLATES["workpiece_sorting"]))
         ]
-        expected.update({r["id"]: split_of(seed, config) for r in rows})
+        seen, unseen = scene_templates(seed, config)
+        scene_split = split_of(seed, config)
+        for r in rows:
+            if r["template"] == seen:
+                expected[r["id"]] = scene_split
+            elif r["template"] == unseen and scene_split == "test":
+                expected[r["id"]] = "test_unseen"
         summary = {"scene_seed": seed, "replication": rep, "rows": len(rows)}
         (episodes / f"task_workpiece_sorting_{rep:03d}.json").write_text(
             json.dumps({"summary": summary, "rows": rows})
@@ -104,3 +122,31 @@ def test_every_row_is_written_to_exactly_its_split(tmp_path, monkeypatch):
     assert all(expected[i] == s for s in SPLITS for i in written[s])
     assert all(written[s] for s in SPLITS)
     assert manifest["rows"] == {s: len(written[s]) for s in SPLITS}
+
+
+def test_the_unseen_split_holds_only_held_out_wordings_of_test_scenes(tmp_path, monkeypatch):
+    """Built from the same fake episodes: train and val rows use training templates only,
+    and test_unseen rows are the test scenes' held-out wordings (the overlap says so)."""
+    test_every_row_is_written_to_exactly_its_split(tmp_path, monkeypatch)
+    manifest = json.loads((tmp_path / "manifest.json").read_text())
+    rows = {
+        s: [json.loads(line) for line in (tmp_path / f"{s}.jsonl").read_text().splitlines()]
+        for s in SPLITS
+    }
+    assert all(r["template"] not in HELD_OUT for s in ("train", "val", "test") for r in rows[s])
+    assert all(r["template"] in HELD_OUT for r in rows["test_unseen"])
+    test_scenes = {r["scene_seed"] for r in rows["test"]}
+    assert {r["scene_seed"] for r in rows["test_unseen"]} == test_scenes
+    overlap = manifest["overlap"]
+    assert overlap["test_unseen"]["shared_template"] == 0
+    assert overlap["test"]["shared_scene"] == overlap["test_unseen"]["shared_scene"] == 0
+    assert overlap["test"]["rows"] == len(rows["test"]) == len(rows["test_unseen"])
+
+
+def test_template_zero_is_the_scenario_description():
+    """The prompt of template 0 is the scenario's own prompt: its wording is the task's
+    description in scenarios/paper/fdr/tasks.yaml, character for character."""
+    for task, wordings in TEMPLATES.items():
+        spec = point_spec("task", task)
+        assert wordings[0] == spec.fdr.task_config.description
+        assert len(set(wordings)) == len(wordings) == len(TEMPLATES["workpiece_sorting"])
