@@ -160,9 +160,12 @@ def check_command(world: World, context: RecoveryContext, text: str) -> CommandC
     return CommandCheck(True, True, True, "", actions)
 
 
-def resume_index(context: RecoveryContext) -> int:
-    """Where the nominal plan resumes after a task-level command: the interrupted retreat
-    (re-run; a no-op at rest), else after the place step of the last job begun by then."""
+def resume_index(context: RecoveryContext, handled: frozenset[str] = frozenset()) -> int:
+    """Where the nominal plan resumes after a task-level command that moves the objects
+    ``handled``: the interrupted retreat (re-run; a no-op at rest); else, for the last job
+    begun by then, after its place step when the command handles its object, or from its
+    pick when it does not (the command left that job to the plan: it is re-run, so a
+    command need not repeat a job the observation cannot show had begun)."""
     plan, index = context.plan, context.interrupted_step
     if plan[index].action == "retreat":
         return index
@@ -170,6 +173,11 @@ def resume_index(context: RecoveryContext) -> int:
     for i in range(index, -1, -1):
         obj = plan[i].obj
         if obj in objs:
+            if obj not in handled:
+                start = i
+                while start > 0 and plan[start - 1].obj == obj:
+                    start -= 1
+                return start
             for j in range(i, len(plan)):
                 if plan[j].action == "place" and plan[j].obj == obj:
                     return j + 1
@@ -209,4 +217,5 @@ def proposal_of(world: World, context: RecoveryContext, text: str, check: Comman
                 )
             )
         steps.append(PlanStep(robot, kind, obj if kind != "retreat" else None, make))
-    return Proposal(tuple(steps), text, resume_index(context))
+    handled = frozenset(a["object"] for a in check.actions if a.get("object"))
+    return Proposal(tuple(steps), text, resume_index(context, handled))

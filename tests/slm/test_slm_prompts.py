@@ -58,10 +58,10 @@ def test_dataset_prompts_equal_the_framework_prompts(points):
 @pytest.fixture(scope="module")
 def stopped():
     """workpiece_sorting replication 0 at its first stop: world, context, teacher command."""
-    from gocfdr_des.slm.evaluate import _context_at_stop
+    from gocfdr_des.slm.execution import context_at_stop
 
     row = {"task": "workpiece_sorting", "replication": 0}
-    world, context = _context_at_stop(row)
+    world, context = context_at_stop(row)
     from gocfdr_des.cosim.planners.symbolic import SymbolicReplanner
 
     teacher = SymbolicReplanner().propose(world, context)
@@ -110,9 +110,9 @@ def two_arms():
     """grocery_packing (arms ``left`` and ``right``) replication 2 at its first stop: world,
     context, teacher command."""
     from gocfdr_des.cosim.planners.symbolic import SymbolicReplanner
-    from gocfdr_des.slm.evaluate import _context_at_stop
+    from gocfdr_des.slm.execution import context_at_stop
 
-    world, context = _context_at_stop({"task": "grocery_packing", "replication": 2})
+    world, context = context_at_stop({"task": "grocery_packing", "replication": 2})
     return world, context, SymbolicReplanner().propose(world, context)
 
 
@@ -142,3 +142,37 @@ def test_wilson_interval_closed_form():
     lo, hi = wilson_interval(8, 10)
     assert lo == pytest.approx(0.4902, abs=1e-3) and hi == pytest.approx(0.9433, abs=1e-3)
     assert wilson_interval(0, 20)[0] == 0.0
+
+
+def test_the_plan_resumes_with_the_begun_job_a_command_leaves_out():
+    """After a command, the nominal plan re-runs the job begun at the stop unless the command
+    moves that job's object itself (then it resumes after that job's place): the 3D-SG shows
+    no plan progress, so a command that fixes the faulty object need not guess it."""
+    from types import SimpleNamespace as NS
+
+    from gocfdr_des.slm.command import resume_index
+
+    def step(action, obj):
+        return NS(action=action, obj=obj)
+
+    plan = [
+        step("pick", "red_workpiece"),
+        step("place", "red_workpiece"),
+        step("retreat", None),
+        step("pick", "green_workpiece"),
+        step("place", "green_workpiece"),
+        step("retreat", None),
+        step("pick", "blue_workpiece"),
+        step("place", "blue_workpiece"),
+    ]
+
+    def context(index):
+        return NS(task="workpiece_sorting", plan=plan, interrupted_step=index)
+
+    green = frozenset({"green_workpiece"})
+    # green landed off target; the stop came while the arm went for blue
+    assert resume_index(context(6), green) == 6  # blue's job re-runs from its pick
+    assert resume_index(context(6), green | {"blue_workpiece"}) == 8  # the command did blue
+    assert resume_index(context(7), green) == 6  # stopped mid-place: from blue's pick again
+    assert resume_index(context(5), green) == 5  # a retreat is re-run, blue follows
+    assert resume_index(context(4), green) == 5  # green's own job: after its place
