@@ -1,13 +1,16 @@
-"""LoRA distillation of the teacher's recovery commands into the student (paper Sec. IV-D).
+"""Stage 1 of the recovery SLM: LoRA fine-tuning on the teacher's commands (paper Sec. IV-E).
 
 ``gocfdr slm train --data DIR --out RUN`` fine-tunes SmolLM2-135M-Instruct with a peft LoRA
 adapter on the GoC task-level rows of the dataset's train split (prompt as the user turn of
 the chat template, the teacher's command as the assistant turn; the loss is on the answer's
-tokens only). Seeded (``torch.manual_seed`` and a ``slm / train / order`` numpy stream for
-the order of the examples), with a tqdm bar, a checkpoint every ``checkpoint_every`` steps
-(adapter, optimiser, step, loss log) that a rerun resumes from, and an optional wall-clock
-budget (``max_minutes``) after which it stops at a checkpoint. CPU by default, CUDA when
-present. The final adapter goes to ``RUN/adapter``; ``RUN/loss.csv`` is the loss curve.
+tokens only), with Table I's LoRA dropout, scaling factor, optimiser, learning rate and
+weight decay, on the query, key and value projections. Seeded (``torch.manual_seed`` and a
+``slm / train / order`` numpy stream for the order of the examples), with a tqdm bar, a
+checkpoint every ``checkpoint_every`` steps (adapter, optimiser, step, loss log) that a rerun
+resumes from, and an optional wall-clock budget (``max_minutes``) after which it stops at a
+checkpoint. CPU by default, CUDA when present. The final adapter goes to ``RUN/adapter``;
+``RUN/loss.csv`` is the loss curve. :func:`fit_adapter` is the loop stage 2
+(:mod:`.distill`) trains with too.
 """
 
 from __future__ import annotations
@@ -48,12 +51,13 @@ class TrainConfig:
 
     steps: int = 300
     batch_size: int = 2
-    learning_rate: float = 1e-3
+    learning_rate: float = 1e-3  # Table I
+    weight_decay: float = 0.01  # Table I
     lora_rank: int = 8
-    lora_alpha: int = 16
-    lora_dropout: float = 0.0
-    target_modules: tuple[str, ...] = ("q_proj", "k_proj", "v_proj", "o_proj")
-    top_layers: int | None = 12  # adapt only the top layers: the backward pass stops there
+    lora_alpha: int = 16  # Table I's scaling factor
+    lora_dropout: float = 0.1  # Table I
+    target_modules: tuple[str, ...] = ("q_proj", "k_proj", "v_proj")  # Sec. IV-E: W^Q, W^K, W^V
+    top_layers: int | None = None  # None: every layer; N: the top N (a shorter backward pass)
     max_tokens: int = 512
     seed: int = 0
     checkpoint_every: int = 25
@@ -61,6 +65,9 @@ class TrainConfig:
     framework: str = "goc"
     level: str = "task"
 
+
+VAL_ROWS = 32
+"""Validation rows the summary's loss is measured on."""
 
 ROW_TEXT_FIELDS = ("framework", "level", "instruction", "output")
 """The fields every row of a split file has as text (``gocfdr slm dataset`` writes them)."""
@@ -177,7 +184,7 @@ def lora_model(model, config: TrainConfig):
     return get_peft_model(model, lora)
 
 
-def _eval_loss(model, examples, pad_id: int, device: str) -> float:
+def eval_loss(model, examples, pad_id: int, device: str) -> float:
     import torch
 
     model.eval()
@@ -187,6 +194,73 @@ def _eval_loss(model, examples, pad_id: int, device: str) -> float:
             ids, labels, mask = _batch([ex], pad_id, device)
             losses.append(float(model(input_ids=ids, attention_mask=mask, labels=labels).loss))
     return float(np.mean(losses)) if losses else float("nan")
+
+
+@dataclass
+class FitResult:
+    """What one fitting run did: its loss log, the step reached, the training time (earlier
+    sessions of a resumed run included) and whether a time budget stopped it."""
+
+    log: list[dict[str, float]]
+    step: int
+    elapsed_s: float
+    stopped_early: bool
+    trainable_params: int
+
+
+def machine() -> dict[str, Any]:
+    """The CPU and the torch threads a run's times were measured with."""
+    import torch
+
+    from gocfdr_des.results.environment import cpu_model
+
+    return {"cpu": cpu_model(), "torch_threads": torch.get_num_threads()}
+
+
+def make_optimizer(model, config: TrainConfig):
+    """Adam with decoupled weight decay (AdamW) on the adapter's parameters: Table I's
+    optimiser, learning rate and weight decay."""
+    import torch
+
+    params = [p for p in model.parameters() if p.requires_grad]
+    return torch.optim.AdamW(params, lr=config.learning_rate, weight_decay=config.weight_decay)
+
+
+def fit_adapter(
+    model, tokenizer, examples: list, ckpt: Path, config: TrainConfig, device: str, desc: str
+) -> FitResult:
+    """``config.steps`` optimiser steps on ``examples`` (seeded order), checkpointed every
+    ``config.checkpoint_every`` steps under ``ckpt`` and resumed from there."""
+    optimizer = make_optimizer(model, config)
+    order = _batch_order(config, len(examples))
+    log: list[dict[str, float]] = []
+    step, elapsed_prev = 0, 0.0
+    if (ckpt / "state.pt").exists():
+        step, log, elapsed_prev = _resume(ckpt, model, optimizer)
+    start = time.perf_counter()
+
+    def elapsed() -> float:
+        return elapsed_prev + time.perf_counter() - start
+
+    stopped_early = False
+    with tqdm(total=config.steps, initial=step, desc=desc, unit="step") as bar:
+        while step < config.steps:
+            size = config.batch_size
+            batch = [examples[i] for i in order[step * size : (step + 1) * size]]
+            loss = train_step(model, optimizer, batch, tokenizer.pad_token_id, device)
+            step += 1
+            log.append({"step": step, "loss": loss, "elapsed_s": elapsed()})
+            bar.update(1)
+            bar.set_postfix(loss=f"{loss:.3f}")
+            if step % config.checkpoint_every == 0:
+                _save_checkpoint(ckpt, model, optimizer, step=step, log=log, elapsed_s=elapsed())
+            budget = config.max_minutes
+            if budget is not None and elapsed() > 60 * budget:
+                stopped_early = step < config.steps
+                break
+    _save_checkpoint(ckpt, model, optimizer, step=step, log=log, elapsed_s=elapsed())
+    trainable = sum(p.numel() for p in model.parameters() if p.requires_grad)
+    return FitResult(log, step, elapsed(), stopped_early, int(trainable))
 
 
 def train(
@@ -205,62 +279,21 @@ def train(
     from gocfdr_des.slm.student import offline
 
     offline()  # nothing below may reach a hub
-    import torch
-
     device, model, tokenizer = _student(config, device, model, tokenizer)
     examples = [encode_example(tokenizer, r, config.max_tokens) for r in rows]
-    val_examples = [encode_example(tokenizer, r, config.max_tokens) for r in val_rows[:16]]
-    params = [p for p in model.parameters() if p.requires_grad]
-    optimizer = torch.optim.AdamW(params, lr=config.learning_rate)
-    order = _batch_order(config, len(examples))
+    val_examples = [encode_example(tokenizer, r, config.max_tokens) for r in val_rows[:VAL_ROWS]]
     out.mkdir(parents=True, exist_ok=True)
-    ckpt = out / "checkpoint"
-    log: list[dict[str, float]] = []
-    step, elapsed_prev = 0, 0.0
-    if (ckpt / "state.pt").exists():
-        step, log, elapsed_prev = _resume(ckpt, model, optimizer)
-
-    def save() -> None:
-        elapsed_s = elapsed_prev + time.perf_counter() - start
-        _save_checkpoint(ckpt, model, optimizer, step=step, log=log, elapsed_s=elapsed_s)
-
-    start = time.perf_counter()
-    stopped_early = False
-    with tqdm(total=config.steps, initial=step, desc="slm train", unit="step") as bar:
-        while step < config.steps:
-            batch = [
-                examples[i]
-                for i in order[step * config.batch_size : (step + 1) * config.batch_size]
-            ]
-            loss = train_step(model, optimizer, batch, tokenizer.pad_token_id, device)
-            step += 1
-            log.append(
-                {
-                    "step": step,
-                    "loss": loss,
-                    "elapsed_s": elapsed_prev + time.perf_counter() - start,
-                }
-            )
-            bar.update(1)
-            bar.set_postfix(loss=f"{loss:.3f}")
-            if step % config.checkpoint_every == 0:
-                save()
-            if (
-                config.max_minutes is not None
-                and elapsed_prev + time.perf_counter() - start > 60 * config.max_minutes
-            ):
-                stopped_early = step < config.steps
-                break
-    save()
-    elapsed_s = elapsed_prev + time.perf_counter() - start
-    _write_adapter_and_loss(out, model, log)
+    fit = fit_adapter(model, tokenizer, examples, out / "checkpoint", config, device, "slm train")
+    _write_adapter_and_loss(out, model, fit.log)
     summary = {
         "config": asdict(config),
         "device": device,
+        **machine(),
         "train_rows": len(rows),
-        **_run_figures(log, step, elapsed_s, stopped_early),
-        "val_loss": _eval_loss(model, val_examples, tokenizer.pad_token_id, device),
-        "trainable_params": int(sum(p.numel() for p in params)),
+        **_run_figures(fit.log, fit.step, fit.elapsed_s, fit.stopped_early),
+        "val_rows": len(val_examples),
+        "val_loss": eval_loss(model, val_examples, tokenizer.pad_token_id, device),
+        "trainable_params": fit.trainable_params,
     }
     (out / "summary.json").write_text(json.dumps(summary, indent=1))
     return summary
