@@ -16,10 +16,8 @@ identical share one co-simulated episode.
 
 from __future__ import annotations
 
-import functools
 import json
 import time
-from collections.abc import Callable
 from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any
@@ -28,21 +26,29 @@ from tqdm import tqdm
 
 from gocfdr_des.errors import ScenarioError
 from gocfdr_des.results.store import read_jsonl
-from gocfdr_des.slm.command import check_command, command_schema
+from gocfdr_des.slm.answers import Answerer, all_cached, generate_all
+from gocfdr_des.slm.command import check_command
+from gocfdr_des.slm.comparisons import paper_comparisons
 from gocfdr_des.slm.ct2_engine import ENGINES
-from gocfdr_des.slm.dataset import point_spec
 from gocfdr_des.slm.eval_report import report_text, wilson_interval
+from gocfdr_des.slm.execution import context_at_stop, run_with_command, task_schema
 from gocfdr_des.slm.train import read_split
 from gocfdr_des.vocabulary import PROPOSED_FRAMEWORK
 from gocfdr_des.world.task.specs import TASK_NAMES
 
 __all__ = ["ENGINES", "EvalConfig", "evaluate"]
 
-Answerer = Callable[[dict[str, Any]], Any]
-"""A held-out row -> its :class:`~gocfdr_des.slm.student.Generation`."""
+DEFAULT_LABEL = "lora"
+"""The label of an adapter given without one (``--adapter PATH``)."""
+SUFFIXES = ("", "+constrained")
+"""Each model's two variants: free and schema-constrained decoding."""
+VARIANTS = tuple(f"{name}{suffix}" for name in ("base", DEFAULT_LABEL) for suffix in SUFFIXES)
+"""The generated variants with one unlabelled adapter (the teacher is always scored)."""
 
-VARIANTS = ("base", "base+constrained", "lora", "lora+constrained")
-"""The generated variants `gocfdr slm eval --variants` accepts (the teacher is always scored)."""
+
+def variant_names(labels: tuple[str, ...]) -> tuple[str, ...]:
+    """The variants `gocfdr slm eval --variants` accepts with adapters ``labels``."""
+    return tuple(f"{name}{suffix}" for name in ("base", *labels) for suffix in SUFFIXES)
 
 
 @dataclass(frozen=True)
@@ -52,12 +58,13 @@ class EvalConfig:
     seed: int = 0
     variants: tuple[str, ...] = VARIANTS
     engine: str = "transformers"
+    split: str = "test"
 
 
-def test_prompts(data: Path, count: int) -> list[dict[str, Any]]:
-    """The first-round GoC task-level rows of the test split, one per episode, taken from
-    the tasks in turn (so a small ``count`` still covers every task)."""
-    rows = read_split(data, "test", PROPOSED_FRAMEWORK, "task")  # every row checked
+def test_prompts(data: Path, count: int, split: str = "test") -> list[dict[str, Any]]:
+    """The first-round GoC task-level rows of the split, one per episode, taken from the
+    tasks in turn (so a small ``count`` still covers every task)."""
+    rows = read_split(data, split, PROPOSED_FRAMEWORK, "task")  # every row checked
     seen: set[tuple[str, int]] = set()
     per_task: dict[str, list[dict[str, Any]]] = {}
     for r in rows:
@@ -76,11 +83,11 @@ def test_prompts(data: Path, count: int) -> list[dict[str, Any]]:
     return out
 
 
-def checked_test_prompts(data: Path, count: int) -> list[dict[str, Any]]:
+def checked_test_prompts(data: Path, count: int, split: str = "test") -> list[dict[str, Any]]:
     """:func:`test_prompts`, refusing (a :class:`ScenarioError` naming ``--data``) a test
     split that holds none, or one of a task no scene is built for."""
-    rows = test_prompts(data, count)
-    test = data / "test.jsonl"
+    rows = test_prompts(data, count, split)
+    test = data / f"{split}.jsonl"
     remedy = f"make the folder with `gocfdr slm dataset --out {data}`"
     if not rows:
         raise ScenarioError(
@@ -98,136 +105,22 @@ def checked_test_prompts(data: Path, count: int) -> list[dict[str, Any]]:
     return rows
 
 
-def _scene(task: str):
-    from gocfdr_des.world.task.specs import task_spec
-    from gocfdr_des.world.world import World
-
-    return World.from_scene(task_spec(task).scene, 0.01)
-
-
-@functools.cache
-def task_schema(task: str) -> dict[str, Any]:
-    """The recovery command's JSON Schema for ``task``: it depends on the scene's names only,
-    so it is built once per task, not once per prompt."""
-    return command_schema(_scene(task))
-
-
-def run_with_command(row: dict[str, Any], text: str | None) -> dict[str, Any]:
-    """Re-run the row's episode with ``text`` as its one recovery command (None: the
-    teacher); returns success, the twin's verdict on the command at the stop, and reasons."""
-    from gocfdr_des.cosim.episode_draws import episode_draws, framework_plan_for
-    from gocfdr_des.cosim.simpy_episode import CosimEpisode, EpisodeConfig
-    from gocfdr_des.slm.recovery import ModelRecovery
-
-    spec = point_spec("task", row["task"], ("fdr.max_attempts=1",))
-    draws = episode_draws(spec, row["replication"])
-    assert draws.seed == row["scene_seed"] and spec.fdr is not None
-    episode = CosimEpisode(
-        EpisodeConfig.from_spec(spec), framework_plan_for(spec, draws.fault_kind), draws
-    )
-    prompts: list[str] = []
-    if text is not None:
-
-        def commander(prompt: str, schema: dict) -> str:
-            prompts.append(prompt)
-            return text
-
-        episode.recovery = ModelRecovery(
-            episode,
-            draws.streams.planner,
-            draws.streams.attempt,
-            spec.fdr,
-            draws.fault_kind,
-            commander,
-            retries=0,
-            teacher_fallback=False,
-        )
-    result = episode.run()
-    return {
-        "success": bool(result.success),
-        "reasons": list(result.reasons),
-        "prompt_matches": (prompts[0] == row["instruction"]) if prompts else None,
-    }
-
-
-def _cached_answers(path: Path) -> dict[tuple[str, int], dict[str, Any]]:
-    """The answers a ``gen_<variant>.jsonl`` already holds, by (task, replication)."""
-    if not path.exists():
-        return {}
-    return {(item["task"], item["replication"]): item for item in read_jsonl(path)}
-
-
-def _all_cached(
-    rows: list[dict[str, Any]], names: list[str], out: Path
-) -> dict[str, list[dict[str, Any]]] | None:
-    """Every variant in ``names`` answered for every row already (then no model need
-    load), or None."""
-    answers = {}
-    for name in names:
-        done = _cached_answers(out / f"gen_{name}.jsonl")
-        if any((r["task"], r["replication"]) not in done for r in rows):
-            return None
-        answers[name] = [done[(r["task"], r["replication"])] for r in rows]
-    return answers
-
-
-def _generate_all(answer: Answerer, rows, path: Path) -> list[dict[str, Any]]:
-    """Answers to ``rows``, one JSON line each in ``path``, keyed by (task, replication):
-    answers already there are kept (a rerun resumes, another selection reuses them)."""
-    done = _cached_answers(path)
-    todo = [r for r in rows if (r["task"], r["replication"]) not in done]
-    with path.open("a") as fh:
-        for row in tqdm(todo, desc=path.stem, unit="prompt"):
-            gen = answer(row)
-            item = {
-                "task": row["task"],
-                "replication": row["replication"],
-                "text": gen.text,
-                "tokens": gen.tokens,
-                "wall_s": gen.wall_s,
-            }
-            fh.write(json.dumps(item) + "\n")
-            fh.flush()
-            done[(row["task"], row["replication"])] = item
-    return [done[(r["task"], r["replication"])] for r in rows]
-
-
-def _context_at_stop(row: dict[str, Any]):
-    """The world and recovery context of the row's episode at its first stop."""
-    from gocfdr_des.cosim.episode_draws import episode_draws, framework_plan_for
-    from gocfdr_des.cosim.physics_recovery import PhysicsRecovery
-    from gocfdr_des.cosim.simpy_episode import CosimEpisode, EpisodeConfig
-
-    spec = point_spec("task", row["task"])
-    draws = episode_draws(spec, row["replication"])
-    episode = CosimEpisode(
-        EpisodeConfig.from_spec(spec), framework_plan_for(spec, draws.fault_kind), draws
-    )
-    captured: dict[str, Any] = {}
-
-    class _Stop(PhysicsRecovery):
-        def propose(self, protocol, attempt):
-            captured["context"] = self._open.context
-            episode.done.succeed()  # the run ends before physics steps again
-            return (yield from super().propose(protocol, attempt))
-
-    episode.recovery = _Stop(episode, draws.streams.planner, draws.streams.attempt)
-    episode.run()
-    return episode.world, captured["context"]
-
-
-def evaluate(data: Path, adapter: Path | None, out: Path, config: EvalConfig = EvalConfig()) -> str:
-    """Run the evaluation; writes ``results.json``, ``answers.jsonl`` and ``report.md``."""
-    unknown = sorted(set(config.variants) - set(VARIANTS))
+def evaluate(
+    data: Path, adapters: dict[str, Path], out: Path, config: EvalConfig = EvalConfig()
+) -> str:
+    """Run the evaluation of the base model and each labelled adapter; writes
+    ``results.json``, ``answers.jsonl`` and ``report.md``."""
+    known = variant_names(tuple(adapters))
+    unknown = sorted(set(config.variants) - set(known))
     if unknown:
         raise ValueError(
-            f"unknown --variants {', '.join(unknown)}; expected some of {', '.join(VARIANTS)}"
+            f"unknown --variants {', '.join(unknown)}; expected some of {', '.join(known)}"
         )
-    rows = checked_test_prompts(data, config.prompts)  # before the model loads
+    rows = checked_test_prompts(data, config.prompts, config.split)  # before the model loads
     out.mkdir(parents=True, exist_ok=True)
-    answers, generation_s = _generate_variants(rows, adapter, out, config)
+    answers, generation_s = _generate_variants(rows, adapters, out, config)
     answers["teacher"] = [{"text": r["output"], "tokens": 0, "wall_s": 0.0} for r in rows]
-    contexts = [_context_at_stop(r) for r in tqdm(rows, desc="contexts at stop", unit="ep")]
+    contexts = [context_at_stop(r) for r in tqdm(rows, desc="contexts at stop", unit="ep")]
     cache: dict[tuple[int, str], dict[str, Any]] = {}
     with (out / "answers.jsonl").open("w") as fh:
         results = {
@@ -236,13 +129,16 @@ def evaluate(data: Path, adapter: Path | None, out: Path, config: EvalConfig = E
         }
     summary = {
         "config": asdict(config),
-        "adapter": str(adapter),
+        "adapters": {label: str(path) for label, path in adapters.items()},
+        "split": config.split,
         "prompts": len(rows),
         "generation_s": round(generation_s, 1),
         "results": results,
-        "equal_to_reference": _equal_to_reference(answers, rows, adapter),
+        "comparisons": paper_comparisons(results, tuple(adapters)),
+        "equal_to_reference": _equal_to_reference(answers, rows, adapters),
     }
     (out / "results.json").write_text(json.dumps(summary, indent=1))
+    _write_references(out, tuple(adapters))
     report = report_text(summary)
     (out / "report.md").write_text(report)
     return report
@@ -286,62 +182,81 @@ def _answerer(model, tokenizer, constraint, config: EvalConfig) -> tuple[Answere
 
 
 REFERENCE_ANSWERS = "eval_answers.jsonl"
-"""The adapter folder's committed answers (transformers path) that another engine's answers
-are compared with, prompt by prompt."""
+"""The adapter folder's committed answers that another engine's answers are compared with,
+prompt by prompt: the variants ``base[+constrained]`` and ``adapter[+constrained]`` (that
+folder's own adapter)."""
+REFERENCE_LABEL = "adapter"
+"""The name of the folder's own adapter in its reference answers."""
+
+
+def _write_references(out: Path, labels: tuple[str, ...]) -> None:
+    """Per adapter, ``reference_<label>.jsonl``: the base's and that adapter's answers, the
+    adapter named :data:`REFERENCE_LABEL` (what its folder's ``eval_answers.jsonl`` holds)."""
+    answers = list(read_jsonl(out / "answers.jsonl", what="answers"))
+    for label in labels:
+        with (out / f"reference_{label}.jsonl").open("w") as fh:
+            for item in answers:
+                name, plus, suffix = item["variant"].partition("+")
+                if name in ("base", label):
+                    renamed = "base" if name == "base" else REFERENCE_LABEL
+                    fh.write(json.dumps({**item, "variant": renamed + plus + suffix}) + "\n")
 
 
 def _equal_to_reference(
-    answers: dict[str, list[dict[str, Any]]], rows: list[dict[str, Any]], adapter: Path | None
+    answers: dict[str, list[dict[str, Any]]], rows: list[dict[str, Any]], adapters: dict
 ) -> dict[str, list[int]]:
-    """Per variant, [answers equal to the committed reference answer, prompts that have
-    one] (empty when the adapter folder has no reference answers)."""
-    path = None if adapter is None else Path(adapter) / REFERENCE_ANSWERS
-    if path is None or not path.is_file():
-        return {}
-    reference = {
-        (a.get("variant"), a.get("task"), a.get("replication")): a.get("text")
-        for a in read_jsonl(path, what="reference answers")
-    }
+    """Per variant, [answers equal to the reference answer, prompts that have one]: each
+    adapter's against its own folder's reference, the base's against the first folder's."""
     equal: dict[str, list[int]] = {}
-    for variant, gens in answers.items():
-        if variant == "teacher":
+    for label, folder in adapters.items():
+        path = Path(folder) / REFERENCE_ANSWERS
+        if not path.is_file():
             continue
-        known = [
-            (reference[key], gen["text"])
-            for row, gen in zip(rows, gens, strict=True)
-            if (key := (variant, row["task"], row["replication"])) in reference
-        ]
-        equal[variant] = [sum(a == b for a, b in known), len(known)]
+        reference = {
+            (a.get("variant"), a.get("task"), a.get("replication")): a.get("text")
+            for a in read_jsonl(path, what="reference answers")
+        }
+        for suffix in SUFFIXES:
+            for name, ref_name in ((label, REFERENCE_LABEL), ("base", "base")):
+                variant = name + suffix
+                if variant not in answers or variant in equal:
+                    continue
+                known = [
+                    (reference[key], gen["text"])
+                    for row, gen in zip(rows, answers[variant], strict=True)
+                    if (key := (ref_name + suffix, row["task"], row["replication"])) in reference
+                ]
+                if known:
+                    equal[variant] = [sum(a == b for a, b in known), len(known)]
     return equal
 
 
 def _generate_variants(
-    rows: list[dict[str, Any]], adapter: Path | None, out: Path, config: EvalConfig
+    rows: list[dict[str, Any]], adapters: dict[str, Path], out: Path, config: EvalConfig
 ) -> tuple[dict[str, list[dict[str, Any]]], float]:
-    """Every asked-for variant's answers (the base model and the adapter, each with and
+    """Every asked-for variant's answers (the base model and each adapter, each with and
     without schema-constrained decoding) and the seconds they took, loading aside."""
     from gocfdr_des.slm.decoding import SchemaConstraint
     from gocfdr_des.slm.student import load_base
 
-    asked = [v for v in config.variants if adapter is not None or not v.startswith("lora")]
-    cached = _all_cached(rows, asked, out)
+    asked = list(config.variants)
+    cached = all_cached(rows, asked, out)
     if cached is not None:  # a rerun that only rescores: no model loads
         return cached, sum(a["wall_s"] for answers in cached.values() for a in answers)
-    model, tok = load_base()
-    constraint = SchemaConstraint(tok, vocab_size=model.config.vocab_size)
     answers: dict[str, list[dict[str, Any]]] = {}
     generation_s = 0.0
-    models = [("base", lambda: model)]
-    if adapter is not None:
-        models.append(("lora", lambda: _with_lora(model, adapter)))
-    for prefix, make in models:
-        names = [f"{prefix}{suffix}" for suffix in ("", "+constrained")]
-        if not set(names) & set(config.variants):
+    for prefix, adapter in (("base", None), *adapters.items()):
+        names = [f"{prefix}{suffix}" for suffix in SUFFIXES]
+        if not set(names) & set(asked):
             continue
-        for name, answer in zip(names, _answerer(make(), tok, constraint, config), strict=True):
-            if name in config.variants:
+        model, tok = load_base()  # a fresh copy per adapter: peft wraps the model in place
+        constraint = SchemaConstraint(tok, vocab_size=model.config.vocab_size)
+        if adapter is not None:
+            model = _with_lora(model, adapter)
+        for name, answer in zip(names, _answerer(model, tok, constraint, config), strict=True):
+            if name in asked:
                 t0 = time.perf_counter()
-                answers[name] = _generate_all(answer, rows, out / f"gen_{name}.jsonl")
+                answers[name] = generate_all(answer, rows, out / f"gen_{name}.jsonl")
                 generation_s += time.perf_counter() - t0
     return answers, generation_s
 

@@ -16,11 +16,12 @@ ADAPTER = Path(__file__).resolve().parents[2] / "models" / "slm"
 PROMPTS = 12
 """Held-out prompts decoded (about 1.5 s each on one thread). The bar stays that of 20: the
 run must reach 9 of 12 (15 of 20) for its Wilson interval to meet the card's; the full
-27-prompt evaluation is ``gocfdr slm eval`` (models/slm/EVAL.md)."""
+held-out evaluation is ``gocfdr slm eval`` (models/slm/EVAL_test.md)."""
 SAME_AS_TRANSFORMERS = 10
 """Of the 12 answers, at least this many equal the committed transformers answers
-(``eval_answers.jsonl``): int8 kernels differ between CPUs, so a near-tie may flip; all 27
-of 27 were equal on the 2-core AMD EPYC that made the lock."""
+(``eval_answers.jsonl``): int8 kernels differ between CPUs, so a near-tie may flip."""
+LABEL = "distilled"
+"""The committed adapter's label in its evaluation."""
 
 
 @pytest.mark.slow
@@ -36,17 +37,18 @@ def test_committed_adapter_reaches_its_card_validity():
 
     from gocfdr_des.results.store import read_jsonl
     from gocfdr_des.slm.ct2_engine import load_ct2_student
-    from gocfdr_des.slm.evaluate import task_schema
+    from gocfdr_des.slm.evaluate import REFERENCE_LABEL, test_prompts
+    from gocfdr_des.slm.execution import task_schema
 
-    card = json.loads((ADAPTER / "eval.json").read_text())
-    stated = card["results"]["lora"]["schema_valid"]
-    card_lo, _ = wilson_interval(stated["k"], card["results"]["lora"]["n"])
-    rows = read_jsonl(ADAPTER / "heldout_test.jsonl")[:PROMPTS]
+    card = json.loads((ADAPTER / "eval_test.json").read_text())
+    stated = card["results"][LABEL]["schema_valid"]
+    card_lo, _ = wilson_interval(stated["k"], card["results"][LABEL]["n"])
+    rows = test_prompts(ADAPTER / "data", PROMPTS)
     engine = load_ct2_student(ADAPTER, "int8", threads=1)
     reference = {
         (a["task"], a["replication"]): a["text"]
         for a in read_jsonl(ADAPTER / "eval_answers.jsonl")
-        if a["variant"] == "lora"
+        if a["variant"] == REFERENCE_LABEL
     }
 
     valid = same = 0
@@ -64,6 +66,6 @@ def test_committed_adapter_reaches_its_card_validity():
     # the margin: the two 95 % Wilson intervals (the card's and this run's) overlap, i.e. this
     # run is not significantly below the card; doing better than the card passes
     assert hi >= card_lo, (
-        f"{valid}/{len(rows)} schema-valid; the card: {stated['k']}/{card['results']['lora']['n']}"
+        f"{valid}/{len(rows)} schema-valid; the card: {stated['k']}/{card['results'][LABEL]['n']}"
     )
     assert same >= SAME_AS_TRANSFORMERS, f"{same}/{len(rows)} answers equal the transformers path's"

@@ -1,6 +1,7 @@
-"""`gocfdr slm dataset | train | eval` refuse what cannot work with exit 2 and one line, before
-any co-simulated episode runs or any model loads: episode counts below one, a dataset whose
-split came out empty, and a data folder without the split a command reads."""
+"""`gocfdr slm dataset | train | distill | eval | card` refuse what cannot work with exit 2 and
+one line, before any co-simulated episode runs or any model loads: episode counts below one,
+a dataset whose split came out empty, a data folder without the split a command reads,
+settings out of range, adapter labels and folders that cannot be, and missing files."""
 
 from __future__ import annotations
 
@@ -131,3 +132,42 @@ def test_eval_refuses_a_missing_test_split_and_unknown_variants(tmp_path, capsys
     argv = ["slm", "eval", "--data", str(data), "--out", out, "--variants", "lora,gpt"]
     assert main(argv) == 2
     assert "--variants" in _one_line_error(capsys)
+
+
+@pytest.mark.parametrize(("flag", "value"), [("--weight-decay", "-1"), ("--lora-dropout", "1")])
+def test_train_refuses_table_i_settings_out_of_range(flag, value, tmp_path, capsys, no_model):
+    data = _data(tmp_path, train=2, val=1)
+    argv = ["slm", "train", "--data", str(data), "--out", str(tmp_path / "run"), flag, value]
+    assert main(argv) == 2
+    err = _one_line_error(capsys)
+    assert flag in err and "between" in err
+
+
+def test_eval_refuses_a_bad_adapter_label_before_the_model(tmp_path, capsys, no_model):
+    data = _data(tmp_path, train=2, val=1)
+    out = str(tmp_path / "eval")
+    for value, words in (
+        ("teacher=models/slm", "neither 'base' nor 'teacher'"),
+        ("Big Label=models/slm", "lower-case letters"),
+        (f"a={tmp_path / 'nowhere'}", "is not a folder"),
+    ):
+        assert main(["slm", "eval", "--data", str(data), "--out", out, "--adapter", value]) == 2
+        err = _one_line_error(capsys)
+        assert "--adapter" in err and words in err
+
+
+@pytest.mark.parametrize(("flag", "value"), [("--rounds", "0"), ("--scenes-per-round", "0")])
+def test_distill_refuses_bad_settings_before_any_episode(flag, value, tmp_path, capsys, no_model):
+    argv = ["slm", "distill", "--data", str(tmp_path), "--adapter", "models/slm"]
+    assert main([*argv, "--out", str(tmp_path / "run"), flag, value]) == 2
+    assert flag in _one_line_error(capsys)
+    assert main([*argv, "--out", str(tmp_path / "run")]) == 2  # no manifest in --data
+    err = _one_line_error(capsys)
+    assert "--data" in err and "manifest.json" in err
+    assert not (tmp_path / "run").exists()
+
+
+def test_card_names_the_files_it_lacks(tmp_path, capsys):
+    assert main(["slm", "card", "--adapter", str(tmp_path)]) == 2
+    err = _one_line_error(capsys)
+    assert "--adapter" in err and "distill_log.json" in err and "finetuned/summary.json" in err
