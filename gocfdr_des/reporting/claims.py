@@ -26,6 +26,7 @@ from gocfdr_des.errors import ScenarioError, described
 from gocfdr_des.results import files
 from gocfdr_des.results.statistics import wilson_interval
 from gocfdr_des.results.store import RunStore, missing_column
+from gocfdr_des.safe_read import MAX_LISTING_BYTES, read_json_limited
 from gocfdr_des.scenario.reference import Reference, load_reference, threshold_name
 from gocfdr_des.vocabulary import PROPOSED_FRAMEWORK
 
@@ -246,6 +247,35 @@ def _success_claims(reference: Reference, stem: str, runs: list[Path]) -> list[C
     return claims
 
 
+def _model_success_claims(reference: Reference, stem: str, folder: Path) -> list[Claim]:
+    """Each published recovery-model success rate against its held-out evaluation: the rate
+    of the variant's successes with its Wilson interval (the file's own counts)."""
+    claims = []
+    for item in reference.model_success:
+        claim = Claim(
+            ident=f"{stem}: {item.name}",
+            source=reference.source.split(",")[-1].strip() or stem,
+            paper=f"{item.paper_percent:g} %",
+            paper_value=item.paper_percent,
+            unit="%",
+        )
+        path = folder / item.evaluation
+        if path.is_file():
+            summary = read_json_limited(path, MAX_LISTING_BYTES, "evaluation", expect=dict)
+            row = summary.get("results", {}).get(item.variant)
+            if isinstance(row, dict):
+                k, n = int(row["success"]["k"]), int(row["n"])
+                interval = wilson_interval(k, n)
+                claim.value = 100 * interval.p
+                claim.ci = (100 * interval.low, 100 * interval.high)
+                claim.run = item.evaluation.rsplit("/", 2)[-2] + "/" + path.name
+                claim.note = f"{k}/{n}, split {summary.get('split', '?')}; {item.note}".rstrip(
+                    "; "
+                )
+        claims.append(claim)
+    return claims
+
+
 def success_name(level: str, baseline: str, claim: str) -> str:
     """A success statement's name in CLAIMS.md."""
     return f"{level}-level success vs {baseline}: {claim}"
@@ -347,6 +377,7 @@ def build_claims(reports: Path, scenarios: Path) -> list[Claim]:
             + _threshold_claims(reference, path.stem, slot["runs"])
             + _comparison_claims(reference, path.stem, slot["runs"])
             + _success_claims(reference, path.stem, slot["runs"])
+            + _model_success_claims(reference, path.stem, path.parent)
         )
         for claim in found:
             name = claim.ident.split(": ", 1)[1]

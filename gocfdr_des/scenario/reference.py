@@ -84,12 +84,25 @@ class SuccessClaim(StrictModel):
     claim: str
 
 
+class ModelSuccess(StrictModel):
+    """A published task-success rate of a recovery model (Sec. V-D, the SLM ablation),
+    against the row ``variant`` of a held-out evaluation (``gocfdr slm eval``'s results file,
+    ``evaluation`` relative to the reference file)."""
+
+    name: str
+    variant: str
+    evaluation: str
+    paper_percent: float
+    note: str = ""
+
+
 class Reference(StrictModel):
     source: str
     cells: list[ReferenceCell] = Field(default_factory=list)
     thresholds: ReferenceThresholds = ReferenceThresholds()
     comparisons: list[ReferenceComparison] = Field(default_factory=list)
     success_claims: list[SuccessClaim] = Field(default_factory=list)
+    model_success: list[ModelSuccess] = Field(default_factory=list)
 
     def numeric_outputs(self) -> dict[str, float | None]:
         """Every numeric entry by output name -> its published value (None for a bound)."""

@@ -35,6 +35,7 @@ def _expected_idents() -> list[str]:
         out += [f"{path.stem}: {c.name}" for c in reference.cells]
         out += [f"{path.stem}: {threshold_name(k)}" for k in (raw.get("thresholds") or {})]
         out += [f"{path.stem}: {c['name']}" for c in raw.get("comparisons") or []]
+        out += [f"{path.stem}: {c['name']}" for c in raw.get("model_success") or []]
         for c in raw.get("success_claims") or []:
             name = success_name(c["level"], c["baseline"], c["claim"])
             kinds = [k for k in ("at least", "up to") if k in c["claim"]]
@@ -227,3 +228,45 @@ def test_committed_claims_file_agrees_with_the_committed_reports(tmp_path) -> No
     altered = committed.replace(row, " | ".join([*cells[:2], changed, *cells[3:]]))
     assert altered != committed
     assert len(_printed_differences(altered, computed)) == 1
+
+
+def test_a_model_success_claim_reads_its_evaluation_s_counts(tmp_path) -> None:
+    """The rate and its Wilson interval come from the evaluation file's own counts; a
+    missing file leaves the claim without a run."""
+    import json
+
+    from gocfdr_des.reporting.claims import _model_success_claims
+    from gocfdr_des.results.statistics import wilson_interval
+
+    (tmp_path / "models").mkdir()
+    results = {"distilled": {"n": 100, "success": {"k": 90}}}
+    (tmp_path / "models" / "eval.json").write_text(
+        json.dumps({"split": "test_unseen", "results": results})
+    )
+    reference = Reference.model_validate(
+        {
+            "source": "paper, Sec. V-D",
+            "model_success": [
+                {
+                    "name": "a",
+                    "variant": "distilled",
+                    "evaluation": "models/eval.json",
+                    "paper_percent": 92,
+                },
+                {
+                    "name": "b",
+                    "variant": "distilled",
+                    "evaluation": "models/none.json",
+                    "paper_percent": 92,
+                },
+            ],
+        }
+    )
+    found, missing = _model_success_claims(reference, "x", tmp_path)
+    interval = wilson_interval(90, 100)
+    assert found.value == pytest.approx(90.0)
+    assert found.ci == pytest.approx((100 * interval.low, 100 * interval.high))
+    assert "90/100, split test_unseen" in found.note
+    judge(found)
+    assert found.verdict == "reproduced"  # 92 lies inside [82.6, 94.5]
+    assert missing.value is None

@@ -27,3 +27,22 @@ comparisons:
     ours: {variant: sg2d}
     baseline: {variant: sg3d}
     paper_percent: -44
+# Task-level success of the recovery model (Fig. ablation c; 72 % and 92 % typed from the
+# text; "similar level of LLM" for the distilled SLM read as 92 %), against this project's
+# held-out evaluation of its own student and teacher in the wordings never trained on.
+model_success:
+  - name: task success, SLM fine-tuned without distillation
+    variant: finetuned
+    evaluation: ../../../models/slm/eval_test_unseen.json
+    paper_percent: 72
+    note: SmolLM2-135M with LoRA (the paper's SLM is Llama-3.2-1B)
+  - name: task success, SLM fine-tuned and distilled
+    variant: distilled
+    evaluation: ../../../models/slm/eval_test_unseen.json
+    paper_percent: 92
+    note: online distillation from the symbolic teacher
+  - name: task success, the teacher (paper's LLM)
+    variant: teacher
+    evaluation: ../../../models/slm/eval_test_unseen.json
+    paper_percent: 92
+    note: the symbolic replanner stands in for GPT-4o
