@@ -15,7 +15,7 @@ EDITABLE = $(BIN)/python -m pip install --quiet --no-deps --no-build-isolation -
 PAPER_SCENARIOS := $(wildcard scenarios/paper/*.yaml)
 EXAMPLE_SCENARIOS := $(wildcard scenarios/examples/*.yaml)
 
-.PHONY: setup reports refresh-reports test repro-check lint lock docs bench clean profiles \
+.PHONY: setup reports refresh-reports test repro-check lint lock docs bench slm-model clean profiles \
 	projected-profiles projection-table conv-calibration projection-validation
 
 $(BASE_STAMP): pyproject.toml requirements/base.txt requirements/build.txt
@@ -111,6 +111,25 @@ docs: $(STAMP)
 
 bench: $(STAMP)
 	$(BIN)/gocfdr bench
+
+# The recovery SLM's adapter and card from scratch (about 2 h on 2 cores; each step
+# resumes): dataset, fine-tune, distillation, both held-out evaluations, then models/slm/
+# assembled from those outputs and its MODEL_CARD.md written. Not part of make reports.
+SLM_RUNS ?= out/slm
+SLM_EVAL = $(BIN)/gocfdr slm eval --data $(SLM_RUNS)/data/student --prompts 100 \
+  --engine ct2-int8 --max-new-tokens 96 --threads 1 --adapter finetuned=$(SLM_RUNS)/sft/adapter \
+  --adapter distilled=$(SLM_RUNS)/distill/adapter
+slm-model: $(STAMP)
+	MUJOCO_GL=egl $(BIN)/gocfdr slm dataset --out $(SLM_RUNS)/data --workers 2
+	$(BIN)/gocfdr slm train --data $(SLM_RUNS)/data/student --out $(SLM_RUNS)/sft \
+	  --steps 1033 --threads 2 --checkpoint-every 50
+	MUJOCO_GL=egl $(BIN)/gocfdr slm distill --data $(SLM_RUNS)/data/student \
+	  --adapter $(SLM_RUNS)/sft/adapter --out $(SLM_RUNS)/distill --workers 2 --threads 1
+	MUJOCO_GL=egl $(SLM_EVAL) --split test --out $(SLM_RUNS)/eval_test
+	MUJOCO_GL=egl $(SLM_EVAL) --split test_unseen --out $(SLM_RUNS)/eval_test_unseen \
+	  --variants finetuned,finetuned+constrained,distilled,distilled+constrained
+	scripts/assemble_slm.sh $(SLM_RUNS) models/slm
+	$(BIN)/gocfdr slm card --adapter models/slm
 
 # The reproducibility-sensitive tests (marker repro) under a changed numerical environment:
 # numpy's AVX2/AVX-512 kernels turned off, then in a venv of the newest versions that

@@ -272,7 +272,7 @@ def _add_distill_parser(slm: Any) -> None:
     r.add_argument("--data", required=True, help="the `gocfdr slm dataset` folder (its split)")
     r.add_argument("--adapter", required=True, help="the fine-tuned adapter (slm train's)")
     r.add_argument("--out", required=True, help="run folder (rounds; a rerun resumes)")
-    r.add_argument("--rounds", type=int, default=3, help="distillation rounds")
+    r.add_argument("--rounds", type=int, default=2, help="distillation rounds")
     r.add_argument("--scenes-per-round", type=int, default=120, help="fresh train scenes per round")
     r.add_argument("--epochs", type=int, default=2, help="passes over the corrections per round")
     r.add_argument("--lr", type=float, default=1e-3, help="AdamW learning rate (Table I)")

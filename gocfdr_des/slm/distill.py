@@ -54,7 +54,7 @@ recovery prompt (about 5 % here), so a few more are run and the first ones kept.
 class DistillConfig:
     """Rounds, scenes per round, passes over the corrections, decoding."""
 
-    rounds: int = 3
+    rounds: int = 2
     scenes_per_round: int = 120
     epochs: int = 2
     max_new_tokens: int = 96

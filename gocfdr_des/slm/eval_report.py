@@ -73,6 +73,13 @@ CLAIM_WORDS = {
 }
 
 
+def _non_inferior_cell(c: dict[str, Any]) -> str:
+    """The verdict at the margin, for the comparisons that claim non-inferiority only."""
+    if c["claim"] != "non-inferior":
+        return "-"
+    return "yes" if c["non_inferior"] else "no"
+
+
 def comparison_lines(comparisons: list[dict[str, Any]]) -> list[str]:
     """The paper's comparisons (:mod:`.comparisons`) as a table."""
     if not comparisons:
@@ -93,6 +100,6 @@ def comparison_lines(comparisons: list[dict[str, Any]]) -> list[str]:
             f"| {c['challenger']} ({c['k'][0]}/{c['n'][0]}) | {c['reference']} ({c['k'][1]}/"
             f"{c['n'][1]}) | {CLAIM_WORDS[c['claim']]} | {100 * c['difference']:+.1f} "
             f"[{100 * lo:+.1f}, {100 * hi:+.1f}] | {c['fisher_p_one_sided']:.3g} | "
-            f"{c['fisher_p_two_sided']:.3g} | {'yes' if c['non_inferior'] else 'no'} |"
+            f"{c['fisher_p_two_sided']:.3g} | {_non_inferior_cell(c)} |"
         )
     return lines
