@@ -17,7 +17,7 @@ from typing import Any
 REFERENCE = Path(__file__).resolve().parent.parent / "reference"
 ROOT = REFERENCE.parent.parent
 #: files the embedded model cards show, served beside the page that embeds them
-CARD_FIGURES = {"loss.png": ROOT / "models" / "slm" / "loss.png"}
+CARD_FIGURES = {"finetuned/loss.png": ROOT / "models" / "slm" / "finetuned" / "loss.png"}
 
 
 def _subparsers(parser: argparse.ArgumentParser) -> dict[str, argparse.ArgumentParser]:
