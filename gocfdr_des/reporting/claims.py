@@ -269,9 +269,7 @@ def _model_success_claims(reference: Reference, stem: str, folder: Path) -> list
                 claim.value = 100 * interval.p
                 claim.ci = (100 * interval.low, 100 * interval.high)
                 claim.run = item.evaluation.rsplit("/", 2)[-2] + "/" + path.name
-                claim.note = f"{k}/{n}, split {summary.get('split', '?')}; {item.note}".rstrip(
-                    "; "
-                )
+                claim.note = f"{k}/{n}, split {summary.get('split', '?')}; {item.note}".rstrip("; ")
         claims.append(claim)
     return claims
 

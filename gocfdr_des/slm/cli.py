@@ -86,11 +86,12 @@ def _dataset(args: argparse.Namespace) -> int:
         episodes_motion_level=args.episodes_motion_level,
         seed=args.seed,
     )
+    folder = CommandFolder(args.out, "slm dataset", force=args.force)
     seeds = planned_scene_seeds(config)  # the episodes' draws, before any of them runs
     _refuse_empty_splits(
         [s for s, n in _scenes_per_split(seeds, config).items() if not n], seeds, config
     )
-    with CommandFolder(args.out, "slm dataset", force=args.force) as out:
+    with folder as out:
         manifest = build_dataset(out, config, workers=args.workers)
     _check_splits(manifest, config)
     from gocfdr_des.slm.overlap import overlap_lines

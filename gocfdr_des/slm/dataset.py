@@ -83,9 +83,11 @@ def planned_scene_seeds(config: DatasetConfig, tasks: tuple[str, ...] | None = N
     from gocfdr_des.world.task.specs import TASK_NAMES
 
     seeds: set[int] = set()
+    specs: dict[tuple[str, str], ScenarioSpec] = {}
     for level, task, rep in _jobs(config, tasks or tuple(TASK_NAMES)):
-        spec = _point_spec(level, task, config.points_per_object)
-        seeds.add(episode_draws(spec, rep).seed)
+        if (level, task) not in specs:  # a scenario load is the slow part
+            specs[(level, task)] = _point_spec(level, task, config.points_per_object)
+        seeds.add(episode_draws(specs[(level, task)], rep).seed)
     return seeds
 
 

@@ -126,7 +126,15 @@ COMMANDS = [
         "slm dataset",
         lambda out, inputs: ["slm", "dataset", "--out", str(out)],
         "gocfdr_des.slm.dataset.build_dataset",
-        {"rows": {"train": 2, "val": 1, "test": 1}, "episodes": []},
+        {
+            "rows": {"train": 2, "val": 1, "test": 1, "test_unseen": 1},
+            "episodes": [],
+            "overlap": {
+                "framework": "goc",
+                "level": "task",
+                "train": {"rows": 2, "distinct_prompts": 2, "distinct_answers": 1},
+            },
+        },
         ("manifest.json", "episodes/task_a_000.json"),
     ),
     Command(
