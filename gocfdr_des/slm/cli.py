@@ -69,6 +69,17 @@ def _at_least(args: argparse.Namespace, low: float, *names: str) -> None:
             raise ScenarioError(f"{value:g} must be at least {low:g}", path=flag)
 
 
+def _finite_positive(args: argparse.Namespace, *names: str) -> None:
+    """Refuse any of the options ``names`` (attribute names of ``args``) that is given and
+    not a finite number above zero."""
+    for name in names:
+        value = getattr(args, name)
+        if value is not None and not 0 < value < float("inf"):
+            raise ScenarioError(
+                f"{value:g} must be finite and > 0", path=f"--{name.replace('_', '-')}"
+            )
+
+
 def _dataset(args: argparse.Namespace) -> int:
     from gocfdr_des.slm.dataset import DatasetConfig, build_dataset, planned_scene_seeds
 
@@ -151,12 +162,7 @@ def _train(args: argparse.Namespace) -> int:
         if not low <= value <= high:
             flag = "--" + name.replace("_", "-")
             raise ScenarioError(f"{value:g} must be between {low:g} and {high:g}", path=flag)
-    for name in ("lr", "max_minutes"):
-        value = getattr(args, name)
-        if value is not None and not 0 < value < float("inf"):
-            raise ScenarioError(
-                f"{value:g} must be finite and > 0", path=f"--{name.replace('_', '-')}"
-            )
+    _finite_positive(args, "lr", "max_minutes")
     folder = CommandFolder(args.out, "slm train", force=args.force)
     _threads(args)
     config = TrainConfig(
@@ -214,8 +220,7 @@ def _distill(args: argparse.Namespace) -> int:
     _at_least(args, 0, "seed")
     _at_most(args, rounds=MAX_ROUNDS, scenes_per_round=3 * MAX_EPISODES, epochs=MAX_BATCH)
     _at_most(args, workers=MAX_THREADS, threads=MAX_THREADS, seed=MAX_SEED)
-    if not 0 < args.lr < float("inf"):
-        raise ScenarioError(f"{args.lr:g} must be finite and > 0", path="--lr")
+    _finite_positive(args, "lr")
     if not (Path(args.data) / "manifest.json").is_file():
         raise ScenarioError(
             f"{args.data} holds no manifest.json; make it with `gocfdr slm dataset --out "

@@ -247,7 +247,12 @@ def _generate_variants(
     generation_s = 0.0
     for prefix, adapter in (("base", None), *adapters.items()):
         names = [f"{prefix}{suffix}" for suffix in SUFFIXES]
-        if not set(names) & set(asked):
+        wanted = [name for name in names if name in asked]
+        done = all_cached(rows, wanted, out) if wanted else None
+        if done is not None:  # this model's answers are all there: it need not load
+            answers.update(done)
+            generation_s += sum(a["wall_s"] for name in wanted for a in done[name])
+        if done is not None or not wanted:
             continue
         model, tok = load_base()  # a fresh copy per adapter: peft wraps the model in place
         constraint = SchemaConstraint(tok, vocab_size=model.config.vocab_size)
