@@ -22,6 +22,7 @@ manifest holds the token statistics with the SmolLM2 tokenizer when it is instal
 
 from __future__ import annotations
 
+import functools
 import itertools
 import json
 from collections.abc import Generator, Iterable
@@ -47,7 +48,17 @@ from gocfdr_des.slm.instructions import HELD_OUT, TEMPLATES, TRAIN_TEMPLATES
 from gocfdr_des.slm.overlap import split_overlap
 from gocfdr_des.vocabulary import FRAMEWORKS, PROPOSED_FRAMEWORK
 
-__all__ = ["DatasetConfig", "build_dataset", "episode_rows", "point_spec", "split_of"]
+__all__ = [
+    "DatasetConfig",
+    "assign_split",
+    "build_dataset",
+    "episode_name",
+    "episode_rows",
+    "point_spec",
+    "run_episodes",
+    "scene_templates",
+    "split_of",
+]
 
 SCENARIOS = {
     "task": "paper/cosim_task_level.yaml",
@@ -91,6 +102,7 @@ def planned_scene_seeds(config: DatasetConfig, tasks: tuple[str, ...] | None = N
     return seeds
 
 
+@functools.cache
 def split_of(scene_seed: int, config: DatasetConfig) -> str:
     """The split of a scene: a uniform draw of the ``slm / split / <scene seed>`` stream."""
     u = float(stream(config.seed, "slm", "split", scene_seed).random())
@@ -249,9 +261,9 @@ def run_episodes(
     ``workers`` processes; each episode's draws are its own, so the files do not depend on
     the worker count."""
     todo = [
-        (level, task, rep, config.points_per_object, str(episodes_dir / _episode_name(job)))
+        (level, task, rep, config.points_per_object, str(episodes_dir / episode_name(job)))
         for job in jobs
-        if not (episodes_dir / _episode_name(job)).exists()
+        if not (episodes_dir / episode_name(job)).exists()
         for level, task, rep in [job]
     ]
     bar = tqdm(total=len(jobs), initial=len(jobs) - len(todo), desc="slm dataset", unit="ep")
@@ -270,11 +282,12 @@ def run_episodes(
                 bar.update(1)
 
 
-def _episode_name(job: tuple[str, str, int]) -> str:
+def episode_name(job: tuple[str, str, int]) -> str:
     level, task, rep = job
     return f"{level}_{task}_{rep:03d}.json"
 
 
+@functools.cache
 def scene_templates(scene_seed: int, config: DatasetConfig) -> tuple[int, int]:
     """The scene's seen wording (one of :data:`TRAIN_TEMPLATES`) and held-out wording (one of
     :data:`HELD_OUT`): draws of the ``slm / template / <scene seed>`` stream."""
@@ -312,7 +325,7 @@ def build_dataset(
     rows, summaries = [], []
     for job in jobs:
         data = read_json_limited(
-            episodes_dir / _episode_name(job), MAX_LISTING_BYTES, "episode rows", expect=dict
+            episodes_dir / episode_name(job), MAX_LISTING_BYTES, "episode rows", expect=dict
         )
         summaries.append({**data["summary"], "level": job[0]})
         for row in data["rows"]:

@@ -32,8 +32,14 @@ from gocfdr_des.rng import stream
 from gocfdr_des.safe_read import MAX_LISTING_BYTES, read_json_limited
 from gocfdr_des.slm.answers import generate_all
 from gocfdr_des.slm.command import check_command
-from gocfdr_des.slm.dataset import DatasetConfig, assign_split, run_episodes, split_of
-from gocfdr_des.slm.execution import context_at_stop, run_with_command, task_schema
+from gocfdr_des.slm.dataset import (
+    DatasetConfig,
+    assign_split,
+    episode_name,
+    run_episodes,
+    split_of,
+)
+from gocfdr_des.slm.execution import context_at_stop, run_with_command
 from gocfdr_des.slm.teacher import Correction, Failure, SymbolicTeacher, Teacher
 from gocfdr_des.slm.train import TrainConfig, encode_example, fit_adapter, machine
 from gocfdr_des.vocabulary import PROPOSED_FRAMEWORK
@@ -68,11 +74,11 @@ def distill_scenes(data_config: DatasetConfig, count: int, tasks: tuple[str, ...
     from gocfdr_des.cosim.episode_draws import episode_draws
     from gocfdr_des.slm.dataset import point_spec
 
-    specs = {t: point_spec("task", t) for t in tasks}
+    spec = point_spec("task", tasks[0])  # a replication's scene seed is the same for every task
     out: list[tuple[str, int]] = []
     rep = FIRST_REPLICATION
     while len(out) < count:
-        seed = episode_draws(specs[tasks[0]], rep).seed
+        seed = episode_draws(spec, rep).seed
         if split_of(seed, data_config) == "train":
             out.extend((t, rep) for t in tasks)
         rep += 1
@@ -86,9 +92,9 @@ def _scene_rows(out: Path, scenes, data_config: DatasetConfig, workers: int) -> 
     jobs = [("task", task, rep) for task, rep in scenes]
     run_episodes(episodes, jobs, data_config, workers)
     rows = []
-    for _, task, rep in jobs:
+    for job in jobs:
         data = read_json_limited(
-            episodes / f"task_{task}_{rep:03d}.json", MAX_LISTING_BYTES, "episode", expect=dict
+            episodes / episode_name(job), MAX_LISTING_BYTES, "episode", expect=dict
         )
         first = [
             r
@@ -117,20 +123,16 @@ def judge(row: dict[str, Any], answer: str, context) -> tuple[bool, str, str]:
 
 
 def _answerer(model, tokenizer, config: DistillConfig):
-    from gocfdr_des.slm.ct2_engine import convert
+    """The student's answers as in the loop: the evaluation's CTranslate2 answerers at the
+    in-loop compute type, constrained unless ``config.constrained`` is off."""
     from gocfdr_des.slm.decoding import SchemaConstraint
+    from gocfdr_des.slm.evaluate import EvalConfig, answerers
     from gocfdr_des.slm.registry import IN_LOOP_COMPUTE_TYPE
 
-    engine = convert(model, tokenizer, IN_LOOP_COMPUTE_TYPE)
     constraint = SchemaConstraint(tokenizer, vocab_size=model.config.vocab_size)
-
-    def answer(row):
-        grammar = constraint.compiled(task_schema(row["task"])) if config.constrained else None
-        return engine.generate(
-            row["instruction"], max_new_tokens=config.max_new_tokens, grammar=grammar
-        )
-
-    return answer
+    engine = EvalConfig(max_new_tokens=config.max_new_tokens, engine=f"ct2-{IN_LOOP_COMPUTE_TYPE}")
+    free, constrained = answerers(model, tokenizer, constraint, engine)
+    return constrained if config.constrained else free
 
 
 def _round(

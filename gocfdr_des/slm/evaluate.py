@@ -36,7 +36,7 @@ from gocfdr_des.slm.train import read_split
 from gocfdr_des.vocabulary import PROPOSED_FRAMEWORK
 from gocfdr_des.world.task.specs import TASK_NAMES
 
-__all__ = ["ENGINES", "EvalConfig", "evaluate"]
+__all__ = ["ENGINES", "EvalConfig", "answerers", "evaluate", "test_prompts", "variant_names"]
 
 DEFAULT_LABEL = "lora"
 """The label of an adapter given without one (``--adapter PATH``)."""
@@ -144,7 +144,7 @@ def evaluate(
     return report
 
 
-def _answerer(model, tokenizer, constraint, config: EvalConfig) -> tuple[Answerer, Answerer]:
+def answerers(model, tokenizer, constraint, config: EvalConfig) -> tuple[Answerer, Answerer]:
     """(free, constrained) greedy answers of ``model`` on the configured engine."""
     if config.engine == "transformers":
         from gocfdr_des.slm.student import generate
@@ -258,7 +258,7 @@ def _generate_variants(
         constraint = SchemaConstraint(tok, vocab_size=model.config.vocab_size)
         if adapter is not None:
             model = _with_lora(model, adapter)
-        for name, answer in zip(names, _answerer(model, tok, constraint, config), strict=True):
+        for name, answer in zip(names, answerers(model, tok, constraint, config), strict=True):
             if name in asked:
                 t0 = time.perf_counter()
                 answers[name] = generate_all(answer, rows, out / f"gen_{name}.jsonl")

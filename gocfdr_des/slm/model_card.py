@@ -195,9 +195,10 @@ def _eval_section(split: str, summary: dict[str, Any]) -> list[str]:
     return lines
 
 
-def _teacher_rows(folder: Path) -> list[str]:
-    """How many train rows carry an empty teacher plan, and how many the teacher itself
-    found infeasible (counted from ``data/train.jsonl``)."""
+def _limits_section(folder: Path) -> list[str]:
+    """The card's limits: how many train rows carry an empty teacher plan and how many the
+    teacher itself found infeasible (counted from ``data/train.jsonl``), and what the
+    model does not do."""
     import json
 
     from gocfdr_des.results.store import read_jsonl
@@ -231,7 +232,7 @@ def card_text(folder: Path) -> str:
         path = folder / f"eval_{split}.json"
         if path.is_file():
             lines += _eval_section(split, _json(path, "evaluation"))
-    lines += _teacher_rows(folder)
+    lines += _limits_section(folder)
     paper = ", ".join(f"{k} {100 * v:.0f} %" for k, v in PAPER_SUCCESS.items())
     lines += [
         "## Against the paper",
