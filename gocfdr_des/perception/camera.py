@@ -157,15 +157,28 @@ class RgbdCamera:
         rgb = renderer.render().copy()
         renderer.enable_depth_rendering()
         depth = renderer.render().astype(np.float32)
+        ids = self._instance_pass()
+        depth[depth >= self._far_m * (1.0 - 1e-4)] = 0.0  # nothing hit: no return
+        return RgbdTruth(rgb, depth, ids)
+
+    def render_instances(self) -> np.ndarray:
+        """The instance ids (int32, H x W; 0 = no node) of the current state: the
+        segmentation pass of :meth:`render_truth` alone."""
+        self._renderer.update_scene(
+            self.world.data, camera=self.camera_id, scene_option=self._option
+        )
+        return self._instance_pass()
+
+    def _instance_pass(self) -> np.ndarray:
+        renderer = self._renderer
         renderer.enable_segmentation_rendering()
         seg = renderer.render()
         renderer.disable_segmentation_rendering()
-        depth[depth >= self._far_m * (1.0 - 1e-4)] = 0.0  # nothing hit: no return
         obj_id, obj_type = seg[..., 0], seg[..., 1]
         is_geom = (obj_type == int(mujoco.mjtObj.mjOBJ_GEOM)) & (obj_id >= 0)
         ids = np.zeros(obj_id.shape, dtype=np.int32)
         ids[is_geom] = self._lut[obj_id[is_geom]]
-        return RgbdTruth(rgb, depth, ids)
+        return ids
 
     def frame(self, truth: RgbdTruth, rng: np.random.Generator) -> RgbdFrame:
         """The frame as the sensor delivers it: ``truth`` with the depth-noise model applied."""

@@ -229,6 +229,11 @@ class SceneGraphBuilder:
                 pairs.append((i, j))
         return pairs
 
+    @property
+    def pairs(self) -> tuple[tuple[int, int], ...]:
+        """The node pairs (indices into :attr:`nodes`) that can carry a relation."""
+        return tuple(self._pairs)
+
     def node(self, name: str) -> Node:
         """The node of body or robot ``name``."""
         for n in self.nodes:
