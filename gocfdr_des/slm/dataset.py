@@ -3,7 +3,9 @@
 ``gocfdr slm dataset --out DIR`` runs co-simulation episodes of the three tasks at both
 fault levels (the paper cosim scenarios, GoC framework, the teacher recovering) and, at
 every recovery round, records the prompt each framework would send (:mod:`.prompts`) in
-every wording of the task (:mod:`.instructions`) with the teacher's answer: the symbolic
+every wording of the task (:mod:`.instructions`), and at task level GoC's prompt with the
+2D scene graph in place of the 3D-SG (rows ``goc_2d_sg``,
+:mod:`gocfdr_des.perception.scene_graph_2d`), with the teacher's answer: the symbolic
 replanner at task level, the waypoint replanner at motion level, standing in for the
 paper's GPT-4o teacher (Sec. IV-D). Answers are compact JSON recovery commands
 (:mod:`.command`; ``schemas/<task>.json`` is the task-level JSON Schema of each scene).
@@ -46,6 +48,7 @@ from gocfdr_des.sim.recovery import Attempt, RecoveryProtocol
 from gocfdr_des.slm.command import command_schema, compact_json
 from gocfdr_des.slm.instructions import HELD_OUT, TEMPLATES, TRAIN_TEMPLATES
 from gocfdr_des.slm.overlap import split_overlap
+from gocfdr_des.slm.representations import SCENE_GRAPH_2D
 from gocfdr_des.vocabulary import FRAMEWORKS, PROPOSED_FRAMEWORK
 
 __all__ = [
@@ -123,6 +126,7 @@ class _Recorder(PhysicsRecovery):
         self.rows: list[dict[str, Any]] = []
         assert spec.fdr is not None
         self.wordings = TEMPLATES[spec.fdr.task]
+        self._graph_2d = None
 
     def propose(
         self, protocol: RecoveryProtocol, attempt: Attempt
@@ -133,18 +137,22 @@ class _Recorder(PhysicsRecovery):
         level = planning.context.level
         feedback = list(planning.feedback)
         frameworks = [registered(name) for name in sorted(FRAMEWORKS)]
+        kinds = [(f.name, f) for f in frameworks]
         observations = {f.name: f.observe(level, world, fdr.task_config, fdr) for f in frameworks}
+        if level == "task":  # the 2D-SG ablation: GoC's prompt, image-plane relations only
+            kinds.append((SCENE_GRAPH_2D, registered(PROPOSED_FRAMEWORK)))
+            observations[SCENE_GRAPH_2D] = self._scene_graph_2d().to_text()
         verifiable = yield from super().propose(protocol, attempt)
         assert planning.proposal is not None
         answer = compact_json(json.loads(planning.proposal.output_text))
-        for framework, template in itertools.product(frameworks, range(len(self.wordings))):
+        for (kind, framework), template in itertools.product(kinds, range(len(self.wordings))):
             prompt = framework.prompt(
                 PromptInputs(
                     level,
                     fdr.task_config.model_copy(update={"description": self.wordings[template]}),
                     fdr,
                     self.fault,
-                    observations[framework.name],
+                    observations[kind],
                     feedback if framework.facts.twin_verified else (),
                 )
             )
@@ -153,7 +161,7 @@ class _Recorder(PhysicsRecovery):
                     "instruction": prompt,
                     "input": "",
                     "output": answer,
-                    "framework": framework.name,
+                    "framework": kind,
                     "template": template,
                     "level": level,
                     "fault": self.fault,
@@ -164,6 +172,15 @@ class _Recorder(PhysicsRecovery):
                 }
             )
         return verifiable
+
+    def _scene_graph_2d(self):
+        """The episode's 2D scene-graph builder (one renderer per episode)."""
+        if self._graph_2d is None:
+            from gocfdr_des.perception.scene_graph_2d import SceneGraph2DBuilder
+
+            camera = self.spec.cosim.camera if self.spec.cosim is not None else None
+            self._graph_2d = SceneGraph2DBuilder(self.episode.world, camera)
+        return self._graph_2d
 
 
 def point_spec(level: str, task: str, overrides: tuple[str, ...] = ()) -> ScenarioSpec:

@@ -7,7 +7,9 @@ import json
 
 import pytest
 
+from gocfdr_des.perception.scene_graph_2d import RELATIONS_2D
 from gocfdr_des.slm.dataset import SPLITS, DatasetConfig, assign_split, build_dataset
+from gocfdr_des.slm.representations import SCENE_GRAPH_2D
 
 pytestmark = pytest.mark.slow  # one co-simulated episode
 
@@ -21,7 +23,12 @@ def test_one_episode_dataset_is_deterministic_and_resumes(tmp_path, monkeypatch)
         for s in SPLITS
         for line in (tmp_path / "a" / f"{s}.jsonl").read_text().splitlines()
     ]
-    assert {r["framework"] for r in rows} == {"goc", "spatial_constraint", "textual_constraint"}
+    kinds = {"goc", "spatial_constraint", "textual_constraint", SCENE_GRAPH_2D}
+    assert {r["framework"] for r in rows} == kinds
+    flat = next(r for r in rows if r["framework"] == SCENE_GRAPH_2D)
+    graph_lines = flat["instruction"].split("### Scene graph\n")[1].split("\n\n")[0]
+    relations = {line.split(", ")[1] for line in graph_lines.splitlines()}
+    assert relations and relations <= set(RELATIONS_2D)
     assert all(set(r) >= {"instruction", "input", "output"} for r in rows)
     assert all(r["split"] == assign_split(r, config) for r in rows)
     goc = next(r for r in rows if r["framework"] == "goc")
