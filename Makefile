@@ -15,7 +15,7 @@ EDITABLE = $(BIN)/python -m pip install --quiet --no-deps --no-build-isolation -
 PAPER_SCENARIOS := $(wildcard scenarios/paper/*.yaml)
 EXAMPLE_SCENARIOS := $(wildcard scenarios/examples/*.yaml)
 
-.PHONY: setup reports refresh-reports test repro-check lint lock docs bench slm-model clean profiles \
+.PHONY: setup setup-llama reports refresh-reports test repro-check lint lock docs bench slm-model clean profiles \
 	projected-profiles projection-table conv-calibration projection-validation
 
 $(BASE_STAMP): pyproject.toml requirements/base.txt requirements/build.txt
@@ -33,6 +33,13 @@ $(STAMP): pyproject.toml requirements/dev.txt requirements/build.txt requirement
 	touch $(STAMP) $(BASE_STAMP)
 
 setup: $(STAMP)
+
+# llama.cpp for the recovery SLM (GOCFDR_SLM_ENGINE=llama-cpp in the loop, slm eval --engine
+# llama-cpp, its gocfdr bench line): a source build of a few minutes with cmake and g++, so
+# not part of setup; portable x86-64 kernels (AVX2, FMA, F16C)
+LLAMA_CMAKE_ARGS ?= -DGGML_NATIVE=OFF -DGGML_AVX2=ON -DGGML_FMA=ON -DGGML_F16C=ON
+setup-llama: $(STAMP)
+	CMAKE_ARGS="$(LLAMA_CMAKE_ARGS)" $(LOCKED) -r requirements/llama.txt
 
 # The main job: every shipped scenario into a fresh $(REPORTS_OUT), then compared with the
 # committed reports/ under the reproducibility contract (gocfdr diff; exit 1 if a result
@@ -112,9 +119,9 @@ docs: $(STAMP)
 bench: $(STAMP)
 	$(BIN)/gocfdr bench
 
-# The recovery SLM's adapter and card from scratch (about 2 h on 2 cores; each step
-# resumes): dataset, fine-tune, distillation, both held-out evaluations, then models/slm/
-# assembled from those outputs and its MODEL_CARD.md written. Not part of make reports.
+# The recovery SLM's adapter and card from scratch (about 3 h on 2 cores; each step
+# resumes): dataset, fine-tune, distillation, both held-out evaluations, the same student
+# on each representation, then models/slm/ assembled from those outputs and its MODEL_CARD.md written. Not part of make reports.
 SLM_RUNS ?= out/slm
 SLM_EVAL = $(BIN)/gocfdr slm eval --data $(SLM_RUNS)/data/student --prompts 100 \
   --engine ct2-int8 --max-new-tokens 96 --threads 1 --adapter finetuned=$(SLM_RUNS)/sft/adapter \
@@ -128,6 +135,8 @@ slm-model: $(STAMP)
 	MUJOCO_GL=egl $(SLM_EVAL) --split test --out $(SLM_RUNS)/eval_test
 	MUJOCO_GL=egl $(SLM_EVAL) --split test_unseen --out $(SLM_RUNS)/eval_test_unseen \
 	  --variants finetuned,finetuned+constrained,distilled,distilled+constrained
+	MUJOCO_GL=egl $(BIN)/gocfdr slm representations --data $(SLM_RUNS)/data \
+	  --out $(SLM_RUNS)/representations --steps 300 --threads 2
 	scripts/assemble_slm.sh $(SLM_RUNS) models/slm
 	$(BIN)/gocfdr slm card --adapter models/slm
 

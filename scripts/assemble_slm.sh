@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # models/slm/ from the outputs of `make slm-model`'s steps: the distilled adapter (shipped),
 # the fine-tuned one under finetuned/, the distillation log, both evaluations with their
-# reports, this adapter's reference answers on test, and the student's rows of every split.
-# Usage: scripts/assemble_slm.sh RUNS DEST   (RUNS holds data/ sft/ distill/ eval_*/)
+# reports, this adapter's reference answers on test, the representation study's figures and
+# the student's rows of every split.
+# Usage: scripts/assemble_slm.sh RUNS DEST   (RUNS holds data/ sft/ distill/ eval_*/
+# representations/)
 set -euo pipefail
 runs=${1:?usage: assemble_slm.sh RUNS DEST}
 dest=${2:?usage: assemble_slm.sh RUNS DEST}
@@ -18,3 +20,4 @@ done
 cp "$runs"/eval_test/reference_distilled.jsonl "$dest/eval_answers.jsonl"
 cp "$runs"/eval_test/reference_finetuned.jsonl "$dest/finetuned/eval_answers.jsonl"
 cp "$runs"/data/student/*.jsonl "$runs"/data/student/manifest.json "$dest/data/"
+cp "$runs"/representations/representations.json "$dest/"

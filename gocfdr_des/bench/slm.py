@@ -10,11 +10,15 @@ import time
 from pathlib import Path
 from typing import Any
 
-from gocfdr_des.bench.slm_engines import EngineRun, llama_cpp_answerer, run_engine
-from gocfdr_des.slm.registry import IN_LOOP_COMPUTE_TYPE
+from gocfdr_des.bench.slm_engines import EngineRun, run_engine
+from gocfdr_des.slm.registry import ENGINE_ENV, IN_LOOP_COMPUTE_TYPE
 
 TARGET_DECODE_TOKENS_PER_S = 50.0
 """The model-in-the-loop target: greedy decoding at 50 tokens/s or more on one core."""
+CT2_IN_LOOP = f"CTranslate2 {IN_LOOP_COMPUTE_TYPE}"
+LLAMA_CPP = "llama.cpp (Q4_1 GGUF + LoRA GGUF)"
+IN_LOOP_RUNS = {CT2_IN_LOOP: "ct2-int8", LLAMA_CPP: "llama-cpp"}
+"""The bench rows of the in-loop engines -> their names in ``GOCFDR_SLM_ENGINE``."""
 
 
 def _train_rate(model, tok, rows, steps: int) -> tuple[float, float]:
@@ -46,10 +50,9 @@ def _engine_lines(runs: list[EngineRun]) -> list[str]:
     for run in runs:
         same = sum(a.text == r.text for a, r in zip(run.answers, reference, strict=True))
         first = sum(run.first_token_s) / len(run.first_token_s)
-        equal = "(base model)" if run.name.startswith("llama.cpp") else f"{same}/{len(reference)}"
         lines.append(
             f"| {run.name} | {run.tokens_per_s():.1f} | {run.decode_tokens_per_s():.1f} | "
-            f"{first:.3f} | {equal} |"
+            f"{first:.3f} | {same}/{len(reference)} |"
         )
     return lines
 
@@ -91,9 +94,9 @@ def slm_benchmark(steps: int = 5, prompts: int = 3, threads: int = 1) -> str:
         )
         for compute_type, engine in engines.items()
     ]
-    llama = llama_cpp_answerer(tok, threads)
+    llama = _llama_student(adapter, threads)
     if llama is not None:
-        runs.append(run_engine("llama.cpp (Q4_1 GGUF)", llama, texts))
+        runs.append(run_engine(LLAMA_CPP, lambda p, n: llama.generate(p, max_new_tokens=n), texts))
     lines = [
         f"benchmark: recovery SLM (SmolLM2-135M-Instruct, CPU, {threads} thread(s), "
         f"{len(texts)} held-out prompts, greedy, at most 96 new tokens)",
@@ -101,11 +104,21 @@ def slm_benchmark(steps: int = 5, prompts: int = 3, threads: int = 1) -> str:
         f"(batch 1, {example_tokens:.0f} tokens per example)",
         *_engine_lines(runs),
         *_target_lines(runs),
-        *_constrained_lines(student, tok, rows[:prompts], engines.get(IN_LOOP_COMPUTE_TYPE)),
+        *_constrained_lines(
+            student,
+            tok,
+            rows[:prompts],
+            {CT2_IN_LOOP: engines.get(IN_LOOP_COMPUTE_TYPE), LLAMA_CPP: llama},
+        ),
     ]
-    if llama is None:
-        lines.append("llama.cpp: not installed (pip install llama-cpp-python: a source build)")
     return "\n".join(lines)
+
+
+def _llama_student(adapter: Path, threads: int):
+    """The adapter on llama.cpp, or None when llama-cpp-python is not installed."""
+    from gocfdr_des.slm.llama_engine import llama_available, load_llama_student
+
+    return load_llama_student(adapter, threads) if llama_available() else None
 
 
 def _ct2_engines(student, tok, threads: int) -> dict[str, Any]:
@@ -118,22 +131,28 @@ def _ct2_engines(student, tok, threads: int) -> dict[str, Any]:
 
 
 def _target_lines(runs: list[EngineRun]) -> list[str]:
-    """The in-loop engine's decode rate against :data:`TARGET_DECODE_TOKENS_PER_S`."""
-    name = f"CTranslate2 {IN_LOOP_COMPUTE_TYPE}"
-    in_loop = next((r for r in runs if r.name == name), None)
-    if in_loop is None:
-        return [f"in-loop engine ({name}): ctranslate2 is not installed"]
-    rate = in_loop.decode_tokens_per_s()
-    verdict = "meets" if rate >= TARGET_DECODE_TOKENS_PER_S else "misses"
-    return [
-        f"in-loop engine ({name}): decodes {rate:.1f} tokens/s, {verdict} the "
-        f"{TARGET_DECODE_TOKENS_PER_S:.0f} tokens/s target"
-    ]
+    """Each in-loop engine's decode rate against :data:`TARGET_DECODE_TOKENS_PER_S`."""
+    from gocfdr_des.slm.llama_engine import INSTALL_HINT
+
+    lines = []
+    for name, env in IN_LOOP_RUNS.items():
+        run = next((r for r in runs if r.name == name), None)
+        if run is None:
+            hint = INSTALL_HINT if env == "llama-cpp" else "ctranslate2 is not installed"
+            lines.append(f"in-loop engine {name} ({ENGINE_ENV}={env}): not measured, {hint}")
+            continue
+        rate = run.decode_tokens_per_s()
+        verdict = "meets" if rate >= TARGET_DECODE_TOKENS_PER_S else "misses"
+        lines.append(
+            f"in-loop engine {name} ({ENGINE_ENV}={env}): decodes {rate:.1f} tokens/s, "
+            f"{verdict} the {TARGET_DECODE_TOKENS_PER_S:.0f} tokens/s target"
+        )
+    return lines
 
 
-def _constrained_lines(student, tok, rows: list[dict], engine: Any) -> list[str]:
+def _constrained_lines(student, tok, rows: list[dict], engines: dict[str, Any]) -> list[str]:
     """Constrained decoding (the command's JSON Schema), prefill included: transformers with
-    xgrammar's logits processor against the in-loop CTranslate2 engine's checked greedy."""
+    xgrammar's logits processor against each in-loop engine's exact constrained greedy."""
     from gocfdr_des.slm.decoding import SchemaConstraint
     from gocfdr_des.slm.execution import task_schema
     from gocfdr_des.slm.student import generate
@@ -149,22 +168,21 @@ def _constrained_lines(student, tok, rows: list[dict], engine: Any) -> list[str]
         )
         for r in rows
     ]
-    text = f"constrained (prefill included): transformers {_rate(hf):.1f} tokens/s"
-    if engine is None:
-        return [text]
-    ct2 = [
-        engine.generate(
-            r["instruction"],
-            max_new_tokens=96,
-            grammar=constraint.compiled(task_schema(r["task"])),
-        )
-        for r in rows
-    ]
-    same = sum(a.text == b.text for a, b in zip(ct2, hf, strict=True))
-    return [
-        f"{text}, CTranslate2 {IN_LOOP_COMPUTE_TYPE} {_rate(ct2):.1f} tokens/s "
-        f"({same}/{len(rows)} answers equal)"
-    ]
+    parts = [f"constrained (prefill included): transformers {_rate(hf):.1f} tokens/s"]
+    for name, engine in engines.items():
+        if engine is None:
+            continue
+        answers = [
+            engine.generate(
+                r["instruction"],
+                max_new_tokens=96,
+                grammar=constraint.compiled(task_schema(r["task"])),
+            )
+            for r in rows
+        ]
+        same = sum(a.text == b.text for a, b in zip(answers, hf, strict=True))
+        parts.append(f"{name} {_rate(answers):.1f} tokens/s ({same}/{len(rows)} answers equal)")
+    return [", ".join(parts)]
 
 
 def _rate(answers) -> float:

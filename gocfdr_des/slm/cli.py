@@ -16,6 +16,7 @@ from gocfdr_des.errors import ScenarioError
 from gocfdr_des.results.command_folder import CommandFolder, add_force_argument
 from gocfdr_des.results.scratch import with_private_torch_caches
 from gocfdr_des.slm.ct2_engine import ENGINES
+from gocfdr_des.slm.representations import DEFAULT_REPRESENTATION, REPRESENTATIONS
 
 if TYPE_CHECKING:
     from gocfdr_des.slm.dataset import DatasetConfig
@@ -176,6 +177,7 @@ def _train(args: argparse.Namespace) -> int:
         top_layers=args.top_layers or None,
         weight_decay=args.weight_decay,
         lora_dropout=args.lora_dropout,
+        framework=REPRESENTATIONS[args.representation].rows,
     )
     with folder as out:
         summary = train(Path(args.data), out, config, device=args.device)
@@ -246,6 +248,34 @@ def _distill(args: argparse.Namespace) -> int:
             f"succeeded, failures {entry['failures']}, trained on {entry['trained_on']} "
             f"corrections ({entry['steps']} steps)"
         )
+    return 0
+
+
+def _representations(args: argparse.Namespace) -> int:
+    from gocfdr_des.slm.representation_study import StudyConfig, representation_table, run_study
+    from gocfdr_des.slm.train import read_split
+
+    _at_least(args, 1, "steps", "prompts", "threads")
+    _at_most(args, steps=MAX_STEPS, threads=MAX_THREADS)
+    names = args.only.split(",") if args.only else list(REPRESENTATIONS)
+    unknown = [n for n in names if n not in REPRESENTATIONS]
+    if unknown:
+        raise ScenarioError(
+            f"unknown representation(s) {', '.join(repr(n[:40]) for n in unknown)}; expected "
+            f"a comma-separated list of {', '.join(REPRESENTATIONS)}",
+            path="--only",
+        )
+    for name in names:  # before any model loads: every representation's rows are there
+        for split in ("train", args.split):
+            read_split(Path(args.data), split, REPRESENTATIONS[name].rows)
+    folder = CommandFolder(args.out, "slm representations", force=args.force)
+    _threads(args)
+    config = StudyConfig(
+        steps=args.steps, prompts=args.prompts, split=args.split, representations=tuple(names)
+    )
+    with folder as out:
+        summary = run_study(Path(args.data), out, config)
+    print("\n".join(representation_table(summary)))
     return 0
 
 
@@ -333,7 +363,13 @@ def _eval(args: argparse.Namespace) -> int:
             f"list of {', '.join(known)}",
             path="--variants",
         )
-    read_split(Path(args.data), args.split)  # before the model loads: a missing split fails
+    rows = REPRESENTATIONS[args.representation].rows
+    read_split(Path(args.data), args.split, rows)  # before the model loads: a missing split fails
+    if args.engine == "llama-cpp":
+        from gocfdr_des.slm.llama_engine import INSTALL_HINT, llama_available
+
+        if not llama_available():
+            raise ScenarioError(f"llama-cpp is not installed; {INSTALL_HINT}", path="--engine")
     folder = CommandFolder(args.out, "slm eval", force=args.force)
     _threads(args)
     config = EvalConfig(
@@ -343,6 +379,7 @@ def _eval(args: argparse.Namespace) -> int:
         variants=tuple(variants),
         engine=args.engine,
         split=args.split,
+        framework=rows,
     )
     with folder as out:
         report = evaluate(Path(args.data), adapters, out, config)
@@ -399,8 +436,19 @@ def _add_train_parser(slm: Any) -> None:
         "--device", choices=["cpu", "cuda"], default=None, help="default: cuda when present"
     )
     t.add_argument("--threads", type=int, default=None, help="torch CPU threads")
+    _add_representation_argument(t)
     add_force_argument(t)
     t.set_defaults(func=with_private_torch_caches(_train))
+
+
+def _add_representation_argument(parser: Any) -> None:
+    parser.add_argument(
+        "--representation",
+        choices=list(REPRESENTATIONS),
+        default=DEFAULT_REPRESENTATION,
+        help="the observation in the prompts: "
+        + "; ".join(f"{name}: {r.carries}" for name, r in REPRESENTATIONS.items()),
+    )
 
 
 def _add_eval_parser(slm: Any) -> None:
@@ -440,8 +488,31 @@ def _add_eval_parser(slm: Any) -> None:
         help="where the answers are generated: transformers, or CTranslate2 at float32 or int8 "
         "(compared prompt by prompt with the adapter folder's eval_answers.jsonl)",
     )
+    _add_representation_argument(e)
     add_force_argument(e)
     e.set_defaults(func=with_private_torch_caches(_eval))
+
+
+def _add_representations_parser(slm: Any) -> None:
+    """``gocfdr slm representations``."""
+    r = slm.add_parser(
+        "representations",
+        help="the same student trained and evaluated on each framework's representation",
+    )
+    r.add_argument("--data", required=True, help="a `gocfdr slm dataset` folder (all row kinds)")
+    r.add_argument("--out", required=True, help="study folder (one run per representation)")
+    r.add_argument("--steps", type=int, default=300, help="fine-tuning steps of each student")
+    r.add_argument("--prompts", type=int, default=100, help="held-out prompts evaluated")
+    r.add_argument(
+        "--split", choices=["test", "test_unseen", "val"], default="test_unseen",
+        help="held-out split the students are evaluated on",
+    )  # fmt: skip
+    r.add_argument(
+        "--only", default=None, help="comma-separated representations (default: all four)"
+    )
+    r.add_argument("--threads", type=int, default=None, help="torch CPU threads")
+    add_force_argument(r)
+    r.set_defaults(func=with_private_torch_caches(_representations))
 
 
 def add_slm_parser(sub: Any) -> None:
@@ -455,6 +526,7 @@ def add_slm_parser(sub: Any) -> None:
     _add_train_parser(slm)
     _add_distill_parser(slm)
     _add_eval_parser(slm)
+    _add_representations_parser(slm)
     c = slm.add_parser("card", help="write the adapter folder's MODEL_CARD.md from its files")
     c.add_argument("--adapter", default="models/slm", help="the adapter folder")
     c.add_argument("--check", action="store_true", help="only say whether the card is current")

@@ -37,9 +37,11 @@ __all__ = ["COMPUTE_TYPES", "ENGINES", "Ct2Student", "convert", "load_ct2_studen
 COMPUTE_TYPES = ("int8", "int8_float32", "float32")
 """CTranslate2 compute types this CPU path offers (weights int8 or float32)."""
 
-ENGINES = ("transformers", "ct2-float32", "ct2-int8")
-"""Where an evaluation's answers are generated: transformers (PyTorch float32) or
-CTranslate2 at float32 or int8; greedy everywhere, constrained decoding exact on each."""
+ENGINES = ("transformers", "ct2-float32", "ct2-int8", "llama-cpp")
+"""Where an evaluation's answers are generated: transformers (PyTorch float32),
+CTranslate2 at float32 or int8, or llama.cpp on the Q4_1 GGUF with the adapter as a GGUF
+LoRA (:mod:`.llama_engine`, when installed); greedy everywhere, constrained decoding exact
+on each."""
 
 
 def _write_merged(model, tokenizer, folder: Path) -> None:

@@ -34,8 +34,10 @@ def count_cell(entry: dict[str, Any], n: int) -> str:
 
 def report_text(summary: dict[str, Any]) -> str:
     res = summary["results"]
+    kind = summary.get("config", {}).get("framework", "goc")
+    rows = "GoC" if kind == "goc" else f"`{kind}`"
     lines = [
-        f"# SLM recovery evaluation ({summary['prompts']} held-out GoC task-level prompts, "
+        f"# SLM recovery evaluation ({summary['prompts']} held-out {rows} task-level prompts, "
         f"split `{summary.get('split', 'test')}`)",
         "",
         "Rates with 95 % Wilson intervals. Validity: parses / schema-valid / passes the twin's "

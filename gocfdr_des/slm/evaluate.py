@@ -59,12 +59,16 @@ class EvalConfig:
     variants: tuple[str, ...] = VARIANTS
     engine: str = "transformers"
     split: str = "test"
+    framework: str = PROPOSED_FRAMEWORK  # the rows' kind: a representation's (.representations)
 
 
-def test_prompts(data: Path, count: int, split: str = "test") -> list[dict[str, Any]]:
-    """The first-round GoC task-level rows of the split, one per episode, taken from the
-    tasks in turn (so a small ``count`` still covers every task)."""
-    rows = read_split(data, split, PROPOSED_FRAMEWORK, "task")  # every row checked
+def test_prompts(
+    data: Path, count: int, split: str = "test", framework: str = PROPOSED_FRAMEWORK
+) -> list[dict[str, Any]]:
+    """The first-round task-level rows of ``framework`` (GoC's by default) in the split, one
+    per episode, taken from the tasks in turn (so a small ``count`` still covers every
+    task)."""
+    rows = read_split(data, split, framework, "task")  # every row checked
     seen: set[tuple[str, int]] = set()
     per_task: dict[str, list[dict[str, Any]]] = {}
     for r in rows:
@@ -83,15 +87,17 @@ def test_prompts(data: Path, count: int, split: str = "test") -> list[dict[str, 
     return out
 
 
-def checked_test_prompts(data: Path, count: int, split: str = "test") -> list[dict[str, Any]]:
+def checked_test_prompts(
+    data: Path, count: int, split: str = "test", framework: str = PROPOSED_FRAMEWORK
+) -> list[dict[str, Any]]:
     """:func:`test_prompts`, refusing (a :class:`ScenarioError` naming ``--data``) a test
     split that holds none, or one of a task no scene is built for."""
-    rows = test_prompts(data, count, split)
+    rows = test_prompts(data, count, split, framework)
     test = data / f"{split}.jsonl"
     remedy = f"make the folder with `gocfdr slm dataset --out {data}`"
     if not rows:
         raise ScenarioError(
-            f"{test} holds no first-round (attempt 1) GoC task-level prompt with a task to "
+            f"{test} holds no first-round (attempt 1) {framework} task-level prompt with a task to "
             f"evaluate; {remedy}",
             path="--data",
         )
@@ -116,7 +122,7 @@ def evaluate(
         raise ValueError(
             f"unknown --variants {', '.join(unknown)}; expected some of {', '.join(known)}"
         )
-    rows = checked_test_prompts(data, config.prompts, config.split)  # before the model loads
+    rows = checked_test_prompts(data, config.prompts, config.split, config.framework)
     out.mkdir(parents=True, exist_ok=True)
     answers, generation_s = _generate_variants(rows, adapters, out, config)
     answers["teacher"] = [{"text": r["output"], "tokens": 0, "wall_s": 0.0} for r in rows]
@@ -144,8 +150,11 @@ def evaluate(
     return report
 
 
-def answerers(model, tokenizer, constraint, config: EvalConfig) -> tuple[Answerer, Answerer]:
-    """(free, constrained) greedy answers of ``model`` on the configured engine."""
+def answerers(
+    model, tokenizer, constraint, config: EvalConfig, adapter: Path | None = None
+) -> tuple[Answerer, Answerer]:
+    """(free, constrained) greedy answers of ``model`` (the base with ``adapter``) on the
+    configured engine."""
     if config.engine == "transformers":
         from gocfdr_des.slm.student import generate
 
@@ -165,9 +174,14 @@ def answerers(model, tokenizer, constraint, config: EvalConfig) -> tuple[Answere
             )
 
         return free, constrained
-    from gocfdr_des.slm.ct2_engine import convert
+    if config.engine == "llama-cpp":
+        from gocfdr_des.slm.llama_engine import load_llama_student
 
-    engine = convert(model, tokenizer, config.engine.removeprefix("ct2-"))
+        engine: Any = load_llama_student(adapter)
+    else:
+        from gocfdr_des.slm.ct2_engine import convert
+
+        engine = convert(model, tokenizer, config.engine.removeprefix("ct2-"))
 
     def free_ct2(row):
         return engine.generate(row["instruction"], max_new_tokens=config.max_new_tokens)
@@ -258,7 +272,8 @@ def _generate_variants(
         constraint = SchemaConstraint(tok, vocab_size=model.config.vocab_size)
         if adapter is not None:
             model = _with_lora(model, adapter)
-        for name, answer in zip(names, answerers(model, tok, constraint, config), strict=True):
+        pair = answerers(model, tok, constraint, config, adapter)
+        for name, answer in zip(names, pair, strict=True):
             if name in asked:
                 t0 = time.perf_counter()
                 answers[name] = generate_all(answer, rows, out / f"gen_{name}.jsonl")

@@ -195,6 +195,25 @@ def _eval_section(split: str, summary: dict[str, Any]) -> list[str]:
     return lines
 
 
+def _representations_section(summary: dict[str, Any]) -> list[str]:
+    """The same student on each framework's representation (``representations.json``)."""
+    from gocfdr_des.slm.representation_study import representation_table
+
+    return [
+        "## Information content: one student on each representation (`representations.json`)",
+        "",
+        "`gocfdr slm representations` trains and evaluates the same student the same way on "
+        "each framework's own observation of the same physics states (the same teacher "
+        "answers), so the success rates compare what each representation lets a 135M model "
+        "do. The paper's baselines ran on a 90B model (Llama-3.2-90B-Vision), and its 2D-SG "
+        "came from Faster R-CNN on the RGB image; here the 2D-SG's boxes are the rendered "
+        "instance masks' (a perfect detector).",
+        "",
+        *representation_table(summary),
+        "",
+    ]
+
+
 def _limits_section(folder: Path) -> list[str]:
     """The card's limits: how many train rows carry an empty teacher plan and how many the
     teacher itself found infeasible (counted from ``data/train.jsonl``), and what the
@@ -232,6 +251,9 @@ def card_text(folder: Path) -> str:
         path = folder / f"eval_{split}.json"
         if path.is_file():
             lines += _eval_section(split, _json(path, "evaluation"))
+    study = folder / "representations.json"
+    if study.is_file():
+        lines += _representations_section(_json(study, "representation study"))
     lines += _limits_section(folder)
     paper = ", ".join(f"{k} {100 * v:.0f} %" for k, v in PAPER_SUCCESS.items())
     lines += [

@@ -32,6 +32,7 @@ __all__ = [
     "load_student",
     "load_tokenizer",
     "offline",
+    "require_gguf",
     "set_torch_threads",
     "with_adapter",
 ]
@@ -61,7 +62,7 @@ def find_gguf() -> Path | None:
     return None
 
 
-def _require_gguf(path: Path | None) -> Path:
+def require_gguf(path: Path | None) -> Path:
     path = path or find_gguf()
     if path is None:
         raise FileNotFoundError(
@@ -76,7 +77,7 @@ def load_tokenizer(path: Path | None = None):
     offline()
     from transformers import AutoTokenizer
 
-    path = _require_gguf(path)
+    path = require_gguf(path)
     tok = AutoTokenizer.from_pretrained(str(path.parent), gguf_file=path.name)
     if tok.pad_token is None:
         tok.pad_token = tok.eos_token
@@ -89,7 +90,7 @@ def load_base(path: Path | None = None, device: str = "cpu"):
     import torch
     from transformers import AutoModelForCausalLM
 
-    path = _require_gguf(path)
+    path = require_gguf(path)
     model = AutoModelForCausalLM.from_pretrained(
         str(path.parent), gguf_file=path.name, dtype=torch.float32
     )

@@ -171,3 +171,29 @@ def test_card_names_the_files_it_lacks(tmp_path, capsys):
     assert main(["slm", "card", "--adapter", str(tmp_path)]) == 2
     err = _one_line_error(capsys)
     assert "--adapter" in err and "distill_log.json" in err and "finetuned/summary.json" in err
+
+
+def test_a_representation_reads_its_own_rows_only(tmp_path, capsys, no_model):
+    """GoC rows alone hold no keypoint rows: train and eval of that representation say so
+    (naming the row kind), before the model."""
+    data = _data(tmp_path, train=2, val=1, test=1)
+    run = ["--out", str(tmp_path / "run"), "--representation", "keypoints"]
+    assert main(["slm", "train", "--data", str(data), *run]) == 2
+    assert "has no spatial_constraint task-level rows" in _one_line_error(capsys)
+    assert main(["slm", "eval", "--data", str(data), *run]) == 2
+    assert "has no spatial_constraint task-level rows" in _one_line_error(capsys)
+    argv = ["slm", "representations", "--data", str(data), "--out", str(tmp_path / "s")]
+    assert main([*argv, "--only", "3d_sg,depth"]) == 2
+    assert "--only" in (err := _one_line_error(capsys)) and "'depth'" in err
+    assert main([*argv, "--only", "textual"]) == 2
+    assert "has no textual_constraint task-level rows" in _one_line_error(capsys)
+    assert not (tmp_path / "s").exists()
+
+
+def test_eval_on_llama_cpp_without_it_says_how_to_install(tmp_path, capsys, no_model, monkeypatch):
+    monkeypatch.setattr("gocfdr_des.slm.llama_engine.llama_available", lambda: False)
+    data = _data(tmp_path, train=2, val=1, test=1)
+    argv = ["slm", "eval", "--data", str(data), "--out", str(tmp_path / "e")]
+    assert main([*argv, "--engine", "llama-cpp"]) == 2
+    err = _one_line_error(capsys)
+    assert "--engine" in err and "make setup-llama" in err

@@ -178,7 +178,10 @@ def _component_columns(episode: Any, timing: dict[str, float] | None) -> dict[st
             timing["pipeline_runs"] = builder.runs
     log = getattr(episode.recovery, "log", None)
     if log is not None:  # a language model in the loop (gocfdr_des.slm.recovery)
+        from gocfdr_des.slm.registry import in_loop_engine
+
         columns.update(
+            model_engine=in_loop_engine(),
             model_calls=len(log.calls),
             model_invalid=log.invalid,
             model_teacher_fallbacks=log.fallbacks,
