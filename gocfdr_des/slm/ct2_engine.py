@@ -1,12 +1,12 @@
 """The recovery SLM on CTranslate2: the greedy answers of :func:`.student.generate`, several
 times faster on one CPU core.
 
-Why CTranslate2: it installs from PyPI as a wheel (no compile), converts a transformers Llama
-in seconds, and runs int8 or float32 GEMMs with a KV cache in C++ (oneDNN/ruy on x86 and
-Arm). llama.cpp (``llama-cpp-python``) reads the wheel's GGUF directly but is a source build
-of minutes, and a PEFT adapter would have to be rewritten as a GGUF LoRA; ONNX Runtime
-needs an exported graph with its own KV-cache plumbing. ``gocfdr bench --only slm`` sets
-the engines side by side (llama.cpp when it is installed).
+Why CTranslate2 is the default engine: it installs from PyPI as a wheel (no compile),
+converts a transformers Llama in seconds, and runs int8 or float32 GEMMs with a KV cache in
+C++ (oneDNN/ruy on x86 and Arm), with a prefill several times faster than llama.cpp's.
+llama.cpp (:mod:`.llama_engine`, a source build) decodes faster on the wheel's 4-bit GGUF;
+ONNX Runtime needs an exported graph with its own KV-cache plumbing. ``gocfdr bench --only
+slm`` sets the engines side by side.
 
 The model: the LoRA adapter merged into the base weights (``merge_and_unload``), written as
 a transformers folder in a private temporary folder, converted there and loaded; nothing

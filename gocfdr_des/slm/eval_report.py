@@ -5,6 +5,8 @@ from __future__ import annotations
 
 from typing import Any
 
+from gocfdr_des.vocabulary import PROPOSED_FRAMEWORK
+
 PAPER_SUCCESS = {
     "LoRA fine-tuned, no distillation": 0.72,
     "LoRA fine-tuned and distilled": 0.92,
@@ -34,8 +36,8 @@ def count_cell(entry: dict[str, Any], n: int) -> str:
 
 def report_text(summary: dict[str, Any]) -> str:
     res = summary["results"]
-    kind = summary.get("config", {}).get("framework", "goc")
-    rows = "GoC" if kind == "goc" else f"`{kind}`"
+    kind = summary.get("config", {}).get("framework", PROPOSED_FRAMEWORK)
+    rows = "GoC" if kind == PROPOSED_FRAMEWORK else f"`{kind}`"
     lines = [
         f"# SLM recovery evaluation ({summary['prompts']} held-out {rows} task-level prompts, "
         f"split `{summary.get('split', 'test')}`)",

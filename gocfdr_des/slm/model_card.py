@@ -207,7 +207,8 @@ def _representations_section(summary: dict[str, Any]) -> list[str]:
         "answers), so the success rates compare what each representation lets a 135M model "
         "do. The paper's baselines ran on a 90B model (Llama-3.2-90B-Vision), and its 2D-SG "
         "came from Faster R-CNN on the RGB image; here the 2D-SG's boxes are the rendered "
-        "instance masks' (a perfect detector).",
+        "instance masks' (a perfect detector). The paper's Sec. V-E (typed from the paper): "
+        "GoC's task success 92 % with the 3D-SG, 28 % with the 2D-SG.",
         "",
         *representation_table(summary),
         "",

@@ -17,8 +17,9 @@ figures the model card's table is generated from) and ``REPRESENTATIONS.md``.
 
 from __future__ import annotations
 
+import contextlib
 import json
-from dataclasses import dataclass
+from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any
 
@@ -76,8 +77,25 @@ def _evaluated(data: Path, folder: Path, name: str, config: StudyConfig) -> dict
         framework=REPRESENTATIONS[name].rows,
     )
     out = folder / f"eval_{config.split}"
-    evaluate(data, {name: folder / "adapter"}, out, eval_config)
-    return json.loads((out / "results.json").read_text())
+    done = out / "results.json"
+    asked = json.loads(json.dumps(asdict(eval_config)))
+    if not (done.is_file() and json.loads(done.read_text()).get("config") == asked):
+        evaluate(data, {name: folder / "adapter"}, out, eval_config)
+    evaluated = json.loads(done.read_text())
+    evaluated["empty_plans"] = _empty_plans(out / "answers.jsonl", f"{name}+constrained")
+    return evaluated
+
+
+def _empty_plans(answers: Path, variant: str) -> int:
+    """How many of ``variant``'s answers are the empty plan (nothing moved)."""
+    from gocfdr_des.results.store import read_jsonl
+
+    count = 0
+    for item in read_jsonl(answers, what="answers"):
+        if item.get("variant") == variant:
+            with contextlib.suppress(ValueError, AttributeError):
+                count += json.loads(item["text"]).get("plan") == []
+    return count
 
 
 def run_study(data: Path, out: Path, config: StudyConfig = StudyConfig()) -> dict[str, Any]:
@@ -97,6 +115,7 @@ def run_study(data: Path, out: Path, config: StudyConfig = StudyConfig()) -> dic
             "n": result["n"],
             **{key: result[key] for key in EVAL_FIELDS},
             "teacher_success": evaluated["results"]["teacher"]["success"],
+            "empty_plans": evaluated["empty_plans"],
         }
     summary = {
         "config": config.__dict__ | {"representations": list(config.representations)},
@@ -139,18 +158,20 @@ def representation_table(summary: dict[str, Any]) -> list[str]:
         "co-simulation.",
         "",
         "| representation | what the prompt carries | final train loss | schema-valid | "
-        "twin-valid | agrees with teacher | success |",
-        "| --- | --- | --- | --- | --- | --- | --- |",
+        "twin-valid | agrees with teacher | empty plans | success |",
+        "| --- | --- | --- | --- | --- | --- | --- | --- |",
     ]
     for name, e in entries.items():
         loss = e["train"].get("last_loss_mean10")
-        cells = " | ".join(count_cell(e[key], e["n"]) for key in EVAL_FIELDS)
+        cells = [count_cell(e[key], e["n"]) for key in EVAL_FIELDS]
+        cells.insert(len(cells) - 1, f"{e.get('empty_plans', '-')}/{e['n']}")
         loss_cell = f"{loss:.3f}" if isinstance(loss, float) else "-"
-        lines.append(f"| {name} | {e['carries']} | {loss_cell} | {cells} |")
+        lines.append(f"| {name} | {e['carries']} | {loss_cell} | {' | '.join(cells)} |")
     teacher = summary.get("teacher")
     if teacher is not None:
         n = next(iter(entries.values()))["n"]
         lines += ["", f"The teacher on the same prompts: {count_cell(teacher['success'], n)}."]
+    lines.append("")
     for c in summary.get("against_3d_sg", []):
         lo, hi = c["newcombe95"]
         lines.append(

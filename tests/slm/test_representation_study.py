@@ -3,6 +3,7 @@ that representation's rows only, resumed without retraining, tabled against the 
 
 from __future__ import annotations
 
+import dataclasses
 import json
 
 import pytest
@@ -37,7 +38,10 @@ def test_each_student_sees_only_its_rows_and_a_rerun_trains_nothing(tmp_path, mo
             "teacher": {"n": n, "success": _count(86, n)},
         }
         out.mkdir(parents=True, exist_ok=True)
-        (out / "results.json").write_text(json.dumps({"results": results}))
+        config_json = json.loads(json.dumps(dataclasses.asdict(config)))
+        (out / "results.json").write_text(json.dumps({"config": config_json, "results": results}))
+        answer = {"variant": f"{label}+constrained", "text": '{"plan":[]}'}
+        (out / "answers.jsonl").write_text(json.dumps(answer) + "\n")
 
     monkeypatch.setattr("gocfdr_des.slm.train.train", fake_train)
     monkeypatch.setattr("gocfdr_des.slm.evaluate.evaluate", fake_evaluate)
@@ -56,8 +60,11 @@ def test_each_student_sees_only_its_rows_and_a_rerun_trains_nothing(tmp_path, mo
     table = (tmp_path / "study" / "REPRESENTATIONS.md").read_text()
     assert "| 2d_sg |" in table and "86/100" in table
 
+    assert all(e["empty_plans"] == 1 for e in entries.values())
+
     trained.clear()
+    evaluated.clear()
     run_study(tmp_path / "data", tmp_path / "study", config)
-    assert trained == []  # every summary already holds the asked-for steps
+    assert trained == [] and evaluated == []  # every run already done with these settings
     run_study(tmp_path / "data", tmp_path / "study", StudyConfig(steps=8, prompts=100))
     assert len(trained) == len(REPRESENTATIONS)  # a longer budget trains again (resumes)
