@@ -284,7 +284,7 @@ def build_parser() -> argparse.ArgumentParser:
         add(sub)
     from gocfdr_des.perception.cli import add_perception_parser
     from gocfdr_des.perception.profile_cli import add_profile_parser
-    from gocfdr_des.slm.cli import add_slm_parser
+    from gocfdr_des.slm.cli_parsers import add_slm_parser
 
     add_slm_parser(sub)
     add_perception_parser(sub)

@@ -1,4 +1,5 @@
-"""``gocfdr slm dataset | train | distill | eval | card``: the recovery SLM.
+"""``gocfdr slm dataset | train | distill | eval | representations | card``: the command
+functions of the recovery SLM (their arguments: :mod:`.cli_parsers`).
 
 Each ``--out`` follows ``gocfdr run``'s rules (:mod:`gocfdr_des.results.command_folder`),
 checked before any episode runs or any model loads; torch's compile caches go to a
@@ -13,15 +14,20 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from gocfdr_des.errors import ScenarioError
-from gocfdr_des.results.command_folder import CommandFolder, add_force_argument
-from gocfdr_des.results.scratch import with_private_torch_caches
-from gocfdr_des.slm.ct2_engine import ENGINES
-from gocfdr_des.slm.representations import DEFAULT_REPRESENTATION, REPRESENTATIONS
+from gocfdr_des.results.command_folder import CommandFolder
+from gocfdr_des.slm.representations import REPRESENTATIONS
 
 if TYPE_CHECKING:
     from gocfdr_des.slm.dataset import DatasetConfig
 
-__all__ = ["add_slm_parser"]
+__all__ = [
+    "card_command",
+    "dataset_command",
+    "distill_command",
+    "eval_command",
+    "representations_command",
+    "train_command",
+]
 
 
 def _threads(args: argparse.Namespace) -> None:
@@ -50,6 +56,19 @@ MAX_SEED = 2**64 - 1
 """Largest seed ``torch.manual_seed`` takes."""
 STUDENT_CARD = "smollm2-135m-recovery"
 """The model card of the student (SmolLM2-135M-Instruct): its layers bound --top-layers."""
+
+
+def _listed(value: str | None, known: list[str], flag: str, what: str) -> list[str]:
+    """The comma-separated ``value`` of ``flag`` (None: all of ``known``), each one known."""
+    names = value.split(",") if value else list(known)
+    unknown = [n for n in names if n not in known]
+    if unknown:
+        raise ScenarioError(
+            f"unknown {what}(s) {', '.join(repr(n[:40]) for n in unknown)}; expected a "
+            f"comma-separated list of {', '.join(known)}",
+            path=flag,
+        )
+    return names
 
 
 def _at_most(args: argparse.Namespace, **limits: int) -> None:
@@ -81,7 +100,8 @@ def _finite_positive(args: argparse.Namespace, *names: str) -> None:
             )
 
 
-def _dataset(args: argparse.Namespace) -> int:
+def dataset_command(args: argparse.Namespace) -> int:
+    """``gocfdr slm dataset``: co-simulated faults into prompts and teacher answers."""
     from gocfdr_des.slm.dataset import DatasetConfig, build_dataset, planned_scene_seeds
 
     _at_least(args, 1, "episodes_task_level", "episodes_motion_level", "workers")
@@ -151,7 +171,8 @@ def _refuse_empty_splits(empty: list[str], seeds: set[int], config: DatasetConfi
     )
 
 
-def _train(args: argparse.Namespace) -> int:
+def train_command(args: argparse.Namespace) -> int:
+    """``gocfdr slm train``: the LoRA fine-tune (stage 1)."""
     from gocfdr_des.slm.train import TrainConfig, train
 
     _at_least(args, 1, "steps", "batch_size", "rank", "checkpoint_every", "threads")
@@ -214,7 +235,8 @@ MAX_ROUNDS = 50
 """Distillation rounds (each is minutes of generation and physics)."""
 
 
-def _distill(args: argparse.Namespace) -> int:
+def distill_command(args: argparse.Namespace) -> int:
+    """``gocfdr slm distill``: online distillation (stage 2)."""
     from gocfdr_des.slm.distill import DistillConfig, distill
     from gocfdr_des.slm.train import TrainConfig
 
@@ -251,20 +273,14 @@ def _distill(args: argparse.Namespace) -> int:
     return 0
 
 
-def _representations(args: argparse.Namespace) -> int:
+def representations_command(args: argparse.Namespace) -> int:
+    """``gocfdr slm representations``: one student per representation."""
     from gocfdr_des.slm.representation_study import StudyConfig, representation_table, run_study
     from gocfdr_des.slm.train import read_split
 
     _at_least(args, 1, "steps", "prompts", "threads")
     _at_most(args, steps=MAX_STEPS, threads=MAX_THREADS)
-    names = args.only.split(",") if args.only else list(REPRESENTATIONS)
-    unknown = [n for n in names if n not in REPRESENTATIONS]
-    if unknown:
-        raise ScenarioError(
-            f"unknown representation(s) {', '.join(repr(n[:40]) for n in unknown)}; expected "
-            f"a comma-separated list of {', '.join(REPRESENTATIONS)}",
-            path="--only",
-        )
+    names = _listed(args.only, list(REPRESENTATIONS), "--only", "representation")
     for name in names:  # before any model loads: every representation's rows are there
         for split in ("train", args.split):
             read_split(Path(args.data), split, REPRESENTATIONS[name].rows)
@@ -279,7 +295,8 @@ def _representations(args: argparse.Namespace) -> int:
     return 0
 
 
-def _card(args: argparse.Namespace) -> int:
+def card_command(args: argparse.Namespace) -> int:
+    """``gocfdr slm card``: write or check the adapter folder's model card."""
     from gocfdr_des.slm.model_card import card_text, write_card
 
     folder = Path(args.adapter)
@@ -299,27 +316,6 @@ def _card(args: argparse.Namespace) -> int:
         return 0 if same else 1
     print(write_card(folder))
     return 0
-
-
-def _add_distill_parser(slm: Any) -> None:
-    r = slm.add_parser(
-        "distill", help="online distillation: the student acts, the teacher corrects its failures"
-    )
-    r.add_argument("--data", required=True, help="the `gocfdr slm dataset` folder (its split)")
-    r.add_argument("--adapter", required=True, help="the fine-tuned adapter (slm train's)")
-    r.add_argument("--out", required=True, help="run folder (rounds; a rerun resumes)")
-    r.add_argument("--rounds", type=int, default=2, help="distillation rounds")
-    r.add_argument("--scenes-per-round", type=int, default=120, help="fresh train scenes per round")
-    r.add_argument("--epochs", type=int, default=2, help="passes over the corrections per round")
-    r.add_argument("--lr", type=float, default=1e-3, help="AdamW learning rate (Table I)")
-    r.add_argument("--seed", type=int, default=0, help="seed of the order and the dropout")
-    r.add_argument(
-        "--free", action="store_true", help="unconstrained decoding (default: as in the loop)"
-    )
-    r.add_argument("--workers", type=int, default=1, help="processes for the episodes")
-    r.add_argument("--threads", type=int, default=None, help="torch CPU threads")
-    add_force_argument(r)
-    r.set_defaults(func=with_private_torch_caches(_distill))
 
 
 LABEL_CHARS = frozenset("abcdefghijklmnopqrstuvwxyz0123456789_-")
@@ -347,22 +343,15 @@ def _adapters(values: list[str] | None) -> dict[str, Path]:
     return adapters
 
 
-def _eval(args: argparse.Namespace) -> int:
+def eval_command(args: argparse.Namespace) -> int:
+    """``gocfdr slm eval``: the held-out evaluation."""
     from gocfdr_des.slm.evaluate import EvalConfig, evaluate, variant_names
     from gocfdr_des.slm.train import read_split
 
     _at_least(args, 1, "prompts", "max_new_tokens", "threads")
     _at_most(args, max_new_tokens=MAX_NEW_TOKENS, threads=MAX_THREADS)
     adapters = _adapters(args.adapter)  # before the model loads
-    known = variant_names(tuple(adapters))
-    variants = args.variants.split(",") if args.variants else list(known)
-    unknown = [v for v in variants if v not in known]
-    if unknown:
-        raise ScenarioError(
-            f"unknown variant(s) {', '.join(map(repr, unknown))}; expected a comma-separated "
-            f"list of {', '.join(known)}",
-            path="--variants",
-        )
+    variants = _listed(args.variants, list(variant_names(tuple(adapters))), "--variants", "variant")
     rows = REPRESENTATIONS[args.representation].rows
     read_split(Path(args.data), args.split, rows)  # before the model loads: a missing split fails
     if args.engine == "llama-cpp":
@@ -385,149 +374,3 @@ def _eval(args: argparse.Namespace) -> int:
         report = evaluate(Path(args.data), adapters, out, config)
     print(report)
     return 0
-
-
-def _add_dataset_parser(slm: Any) -> None:
-    """``gocfdr slm dataset``."""
-    d = slm.add_parser("dataset", help="co-simulated faults -> prompts + teacher answers")
-    d.add_argument("--out", required=True, help="dataset folder (a rerun resumes it)")
-    d.add_argument(
-        "--episodes-task-level",
-        type=int,
-        default=450,
-        help="task-level episodes per task; each is one scene, and scenes are split into "
-        "train / val / test by a seeded draw, so a few scenes can leave a split empty",
-    )
-    d.add_argument(
-        "--episodes-motion-level",
-        type=int,
-        default=12,
-        help="motion-level episodes per task (the first scenes of the task-level ones)",
-    )
-    d.add_argument(
-        "--workers",
-        type=int,
-        default=1,
-        help="episodes run in this many processes (the files do not depend on it)",
-    )
-    d.add_argument("--seed", type=int, default=12, help="the split's seed")
-    add_force_argument(d)
-    d.set_defaults(func=with_private_torch_caches(_dataset))
-
-
-def _add_train_parser(slm: Any) -> None:
-    """``gocfdr slm train``."""
-    t = slm.add_parser("train", help="LoRA fine-tune SmolLM2-135M-Instruct on the dataset")
-    t.add_argument("--data", required=True, help="a `gocfdr slm dataset` folder")
-    t.add_argument("--out", required=True, help="run folder (checkpoints; resumes from them)")
-    t.add_argument("--steps", type=int, default=300, help="optimiser steps")
-    t.add_argument("--batch-size", type=int, default=1, help="examples per step")
-    t.add_argument("--lr", type=float, default=1e-3, help="AdamW learning rate (Table I)")
-    t.add_argument("--rank", type=int, default=8, help="LoRA rank")
-    t.add_argument("--seed", type=int, default=0, help="seed of the adapter and the example order")
-    t.add_argument("--max-minutes", type=float, default=None, help="stop early, checkpointed")
-    t.add_argument("--checkpoint-every", type=int, default=10, help="steps between checkpoints")
-    t.add_argument(
-        "--top-layers", type=int, default=0, help="LoRA on the top N layers (0: all, the paper's)"
-    )
-    t.add_argument("--weight-decay", type=float, default=0.01, help="AdamW weight decay (Table I)")
-    t.add_argument("--lora-dropout", type=float, default=0.1, help="LoRA dropout (Table I)")
-    t.add_argument(
-        "--device", choices=["cpu", "cuda"], default=None, help="default: cuda when present"
-    )
-    t.add_argument("--threads", type=int, default=None, help="torch CPU threads")
-    _add_representation_argument(t)
-    add_force_argument(t)
-    t.set_defaults(func=with_private_torch_caches(_train))
-
-
-def _add_representation_argument(parser: Any) -> None:
-    parser.add_argument(
-        "--representation",
-        choices=list(REPRESENTATIONS),
-        default=DEFAULT_REPRESENTATION,
-        help="the observation in the prompts: "
-        + "; ".join(f"{name}: {r.carries}" for name, r in REPRESENTATIONS.items()),
-    )
-
-
-def _add_eval_parser(slm: Any) -> None:
-    """``gocfdr slm eval``."""
-    e = slm.add_parser("eval", help="validity, agreement and co-simulated success on test")
-    e.add_argument("--data", required=True, help="a `gocfdr slm dataset` folder (its test split)")
-    e.add_argument(
-        "--adapter",
-        action="append",
-        default=None,
-        help="a LoRA adapter folder, as PATH or LABEL=PATH (repeatable; default models/slm, "
-        "labelled 'lora'), or 'none'",
-    )
-    e.add_argument(
-        "--split",
-        choices=["test", "test_unseen", "val"],
-        default="test",
-        help="held-out split: test scenes in seen wordings, or in held-out wordings",
-    )
-    e.add_argument("--out", required=True, help="folder of results.json, answers.jsonl, report.md")
-    e.add_argument("--prompts", type=int, default=16, help="held-out prompts evaluated")
-    e.add_argument("--max-new-tokens", type=int, default=120, help="longest answer generated")
-    e.add_argument(
-        "--seed", type=int, default=0, help="recorded in results.json (decoding is greedy)"
-    )
-    e.add_argument(
-        "--variants",
-        default=None,
-        help="the generated variants, comma-separated: base, base+constrained, LABEL and "
-        "LABEL+constrained for each adapter (default: all; the teacher is always scored)",
-    )
-    e.add_argument("--threads", type=int, default=None, help="torch CPU threads")
-    e.add_argument(
-        "--engine",
-        choices=ENGINES,
-        default="transformers",
-        help="where the answers are generated: transformers, or CTranslate2 at float32 or int8 "
-        "(compared prompt by prompt with the adapter folder's eval_answers.jsonl)",
-    )
-    _add_representation_argument(e)
-    add_force_argument(e)
-    e.set_defaults(func=with_private_torch_caches(_eval))
-
-
-def _add_representations_parser(slm: Any) -> None:
-    """``gocfdr slm representations``."""
-    r = slm.add_parser(
-        "representations",
-        help="the same student trained and evaluated on each framework's representation",
-    )
-    r.add_argument("--data", required=True, help="a `gocfdr slm dataset` folder (all row kinds)")
-    r.add_argument("--out", required=True, help="study folder (one run per representation)")
-    r.add_argument("--steps", type=int, default=300, help="fine-tuning steps of each student")
-    r.add_argument("--prompts", type=int, default=100, help="held-out prompts evaluated")
-    r.add_argument(
-        "--split", choices=["test", "test_unseen", "val"], default="test_unseen",
-        help="held-out split the students are evaluated on",
-    )  # fmt: skip
-    r.add_argument(
-        "--only", default=None, help="comma-separated representations (default: all four)"
-    )
-    r.add_argument("--threads", type=int, default=None, help="torch CPU threads")
-    add_force_argument(r)
-    r.set_defaults(func=with_private_torch_caches(_representations))
-
-
-def add_slm_parser(sub: Any) -> None:
-    """Register ``gocfdr slm ...`` on the top-level subparsers."""
-    p = sub.add_parser(
-        "slm", help="recovery SLM: dataset, LoRA fine-tune, distillation, evaluation, card"
-    )
-    slm = p.add_subparsers(dest="slm_command", required=True)
-
-    _add_dataset_parser(slm)
-    _add_train_parser(slm)
-    _add_distill_parser(slm)
-    _add_eval_parser(slm)
-    _add_representations_parser(slm)
-    c = slm.add_parser("card", help="write the adapter folder's MODEL_CARD.md from its files")
-    c.add_argument("--adapter", default="models/slm", help="the adapter folder")
-    c.add_argument("--check", action="store_true", help="only say whether the card is current")
-    c.set_defaults(func=_card)
