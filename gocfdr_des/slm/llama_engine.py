@@ -50,9 +50,9 @@ def load_llama_student(adapter: Path | None, threads: int = 1) -> LlamaStudent:
     from llama_cpp import Llama
 
     from gocfdr_des.slm.gguf_lora import write_gguf_lora
-    from gocfdr_des.slm.student import find_gguf, load_tokenizer, require_gguf
+    from gocfdr_des.slm.student import load_tokenizer, require_gguf
 
-    gguf_path = require_gguf(find_gguf())
+    gguf_path = require_gguf(None)
     tokenizer = load_tokenizer(gguf_path)
     options: dict[str, Any] = {
         "n_ctx": CONTEXT_TOKENS,

@@ -52,12 +52,16 @@ IN_LOOP_ENGINES = ("ct2-int8", "llama-cpp")
 
 
 def in_loop_engine() -> str:
-    """The engine :data:`ENGINE_ENV` names (a ValueError naming it for any other value)."""
+    """The engine :data:`ENGINE_ENV` names (a :class:`ScenarioError` naming the variable for
+    any other value, so the command exits 2 with one line)."""
+    from gocfdr_des.errors import ScenarioError
+
     name = os.environ.get(ENGINE_ENV) or IN_LOOP_ENGINES[0]
     if name not in IN_LOOP_ENGINES:
-        raise ValueError(
+        raise ScenarioError(
             f"{ENGINE_ENV}={name[:40]!r} names no in-loop engine; use one of "
-            + ", ".join(IN_LOOP_ENGINES)
+            + ", ".join(IN_LOOP_ENGINES),
+            path=ENGINE_ENV,
         )
     return name
 

@@ -62,7 +62,7 @@ def _trained(data: Path, folder: Path, name: str, config: StudyConfig) -> dict[s
     train_config = TrainConfig(
         steps=config.steps, seed=config.seed, framework=rows, checkpoint_every=50
     )
-    return train(data, folder, train_config, device="cpu")
+    return train(data, folder, train_config)  # CUDA when present, as `gocfdr slm train`
 
 
 def _evaluated(data: Path, folder: Path, name: str, config: StudyConfig) -> dict[str, Any]:

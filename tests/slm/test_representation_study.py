@@ -21,7 +21,7 @@ def _count(k: int, n: int) -> dict:
 def test_each_student_sees_only_its_rows_and_a_rerun_trains_nothing(tmp_path, monkeypatch):
     trained, evaluated = [], []
 
-    def fake_train(data, out, config, device=None):
+    def fake_train(data, out, config):
         trained.append(config.framework)
         summary = {"steps": config.steps, "train_rows": 10, "last_loss_mean10": 0.1}
         out.mkdir(parents=True, exist_ok=True)
