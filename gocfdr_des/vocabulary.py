@@ -209,6 +209,12 @@ def recovery_information_source(framework: str, information: str) -> str:
     return framework_named(framework).recovery_information
 
 
+FINE_TUNED_SLMS: tuple[str, ...] = ("smollm2-135m-recovery",)
+"""The fine-tuned recovery SLMs a scenario may name (``cosim.recovery_model``,
+``fdr.goc.task_model``): each is a committed LoRA adapter (:mod:`gocfdr_des.slm.registry`
+maps the name to its folder) and a model card of :mod:`gocfdr_des.compute`."""
+
+
 #: edge-GPU queue priorities (lower is served first): recovery requests ahead of checks
 RECOVERY_PRIORITY = 0
 CHECK_PRIORITY = 1

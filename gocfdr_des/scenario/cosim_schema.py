@@ -27,7 +27,13 @@ from gocfdr_des.scenario.detection_schema import (
 )
 from gocfdr_des.scenario.perception_schema import RgbdCameraConfig
 from gocfdr_des.scenario.quantities import DurationS, LengthM
-from gocfdr_des.vocabulary import FAULT_LEVEL, FaultType, FrameworkId, RecoveryInformation
+from gocfdr_des.vocabulary import (
+    FAULT_LEVEL,
+    FINE_TUNED_SLMS,
+    FaultType,
+    FrameworkId,
+    RecoveryInformation,
+)
 
 
 class PerceptionNoiseConfig(StrictModel):
@@ -123,6 +129,12 @@ class CosimConfig(StrictModel):
         "framework), or only what the framework's representation carries (GoC: 3D-SG + "
         "contours; spatial: keypoints; textual: text), cosim/planners/observations.py",
     )
+    recovery_model: str | None = Field(
+        None,
+        description="a fine-tuned recovery SLM (vocabulary.FINE_TUNED_SLMS) whose own commands "
+        "GoC's task-level recovery executes in physics; the edge time of each call stays "
+        "fdr.goc.task_model's inference cost. None: the symbolic replanner plans",
+    )
     render: RenderConfig = RenderConfig()
     camera: RgbdCameraConfig | None = Field(
         None, description="the cells' RGB-D camera (perception); none: not used"
@@ -148,7 +160,19 @@ class CosimConfig(StrictModel):
             dumped.pop("scene_graph", None)
         if self.twin == TwinConfig():
             dumped.pop("twin", None)
+        if self.recovery_model is None:
+            dumped.pop("recovery_model", None)
         return dumped
+
+    @field_validator("recovery_model")
+    @classmethod
+    def _fine_tuned(cls, name: str | None) -> str | None:
+        if name is not None and name not in FINE_TUNED_SLMS:
+            raise ValueError(
+                f"{name[:60]!r} is no fine-tuned recovery SLM; use one of "
+                + ", ".join(FINE_TUNED_SLMS)
+            )
+        return name
 
     @model_validator(mode="after")
     def _errors_counted_once(self) -> CosimConfig:
@@ -171,6 +195,11 @@ class CosimConfig(StrictModel):
             raise ValueError(
                 f"faults {self.faults} mix task- and motion-level faults; a batch "
                 "covers one fault level"
+            )
+        if self.recovery_model is not None and levels != {"task"}:
+            raise ValueError(
+                f"recovery_model {self.recovery_model!r} answers task-level recoveries; "
+                f"faults {self.faults} are motion-level (the waypoint replanner plans them)"
             )
         lo, hi = self.fault_window_s
         if not 0 <= lo <= hi:

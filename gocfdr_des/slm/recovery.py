@@ -7,11 +7,13 @@ function as the dataset's, :attr:`~gocfdr_des.frameworks.registry.RegisteredFram
 ``commander`` answers it, and :func:`~gocfdr_des.slm.command.parse_command` turns the answer
 into motions that run in physics. An answer the twin's check rejects is asked again up to
 ``retries`` times (greedy decoding gives the same answer, so a retry only helps a sampled or
-constrained commander), and then handed to the teacher (the symbolic replanner) or, without
-one, nothing is executed (the fault stays visible and re-opens). Motion-level faults keep
-the waypoint replanner. The edge time charged for every round stays the inference cost model
-of the scenario's hardware (:mod:`gocfdr_des.sim.recovery`); the generation time measured on
-this machine is recorded beside it in :attr:`ModelRecovery.log`.
+constrained commander), and then handed to the teacher (the symbolic replanner, standing in
+for the API teacher; the plan's ``fdr.goc.teacher`` call is charged when it names one) or,
+without one, the answer itself is executed and fails (the fault stays visible and
+re-opens). Motion-level faults keep the waypoint replanner. The edge time charged for every
+round stays the inference cost model of the scenario's hardware
+(:mod:`gocfdr_des.sim.recovery`); the generation time measured on this machine is recorded
+beside it in :attr:`ModelRecovery.log`.
 """
 
 from __future__ import annotations
@@ -116,6 +118,8 @@ class ModelRecovery(PhysicsRecovery):
                 return False
         if self.teacher_fallback:
             call.teacher_fallback = True
+            if protocol.plan.teacher is not None:  # the API teacher's time (Sec. III-E)
+                yield from protocol.call(protocol.plan.teacher, "teacher_inference", attempt)
             return (yield from super().propose(protocol, attempt))
         planning.proposal = proposal_of(world, planning.context, text, check)  # infeasible
         self.episode.timeline.proposals.append(text)

@@ -6,6 +6,8 @@
 - FDR points: the framework plan is built (:func:`~gocfdr_des.frameworks.build.framework_plan`),
   which checks the model names, the tokenizer file, the tensor-parallel degrees and that
   each model fits the GPUs;
+- co-simulated points whose recovery runs a fine-tuned SLM (``cosim.recovery_model``): the
+  in-loop engine (``GOCFDR_SLM_ENGINE``), its package, the base GGUF and the adapter;
 - latency points (not online): rule — each scheme's analytic mean detection latency
   (Sec. IV-C, :func:`~gocfdr_des.offloading.latency.detection_latency_s`) at the point's
   bandwidth must be within ``simulation.horizon``; otherwise the simulation could not detect
@@ -40,8 +42,20 @@ def preflight(scenario: Scenario) -> None:
             if key not in checked:
                 checked.add(key)
                 _with_source(lambda s=point.spec: framework_plan(s), scenario, where)
+            _model_in_loop(point.spec, scenario, where)
         elif point.spec.online is None and point.spec.cosim is None:
             _within_horizon(point.spec, scenario, where)
+
+
+def _model_in_loop(spec, scenario: Scenario, where: str) -> None:
+    """A co-simulated point whose recovery runs a fine-tuned SLM: its engine and files."""
+    if spec.cosim is None:
+        return
+    from gocfdr_des.slm.registry import check_in_loop, in_loop_model
+
+    name = in_loop_model(spec)
+    if name is not None:
+        _with_source(lambda: check_in_loop(name), scenario, where)
 
 
 def _within_horizon(spec, scenario: Scenario, where: str) -> None:

@@ -109,5 +109,6 @@ def test_in_loop_engine_names_the_variable_for_an_unknown_value(monkeypatch) -> 
     monkeypatch.setenv(ENGINE_ENV, "llama-cpp")
     assert in_loop_engine() == "llama-cpp"
     monkeypatch.setenv(ENGINE_ENV, "vllm")
-    with pytest.raises(ValueError, match=r"GOCFDR_SLM_ENGINE='vllm' names no in-loop engine"):
+    with pytest.raises(ValueError, match=r"'vllm' names no in-loop engine") as caught:
         in_loop_engine()
+    assert caught.value.path == ENGINE_ENV

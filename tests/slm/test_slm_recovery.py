@@ -68,3 +68,30 @@ def test_without_a_teacher_invalid_text_executes_nothing():
     episode, result = _episode(lambda e, p, s: "{}", retries=0, teacher_fallback=False)
     assert episode.recovery.log.invalid == len(episode.recovery.log.calls) >= 1
     assert not result.success
+
+
+def test_a_named_teacher_is_charged_when_it_takes_over():
+    spec = point_spec("task", "workpiece_sorting", ("fdr.goc.teacher=gpt-4o",))
+    draws = episode_draws(spec, 0)
+
+    def strategy(episode):
+        return ModelRecovery(
+            episode,
+            episode.streams.planner,
+            episode.streams.attempt,
+            spec.fdr,
+            draws.fault_kind,
+            lambda prompt, schema: "{}",
+            retries=0,
+        )
+
+    episode = CosimEpisode(
+        EpisodeConfig.from_spec(spec),
+        framework_plan_for(spec, draws.fault_kind),
+        draws,
+        strategy=strategy,
+    )
+    result = episode.run()
+    stages = [r for r in result.timeline.stages if r.stage == "teacher_inference"]
+    assert result.success and episode.recovery.log.fallbacks == len(stages) >= 1
+    assert {r.resource for r in stages} == {"gpt-4o"} and all(r.end_s > r.start_s for r in stages)
