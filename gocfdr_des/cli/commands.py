@@ -135,7 +135,9 @@ def cmd_diff(args: argparse.Namespace) -> int:
                 f"{tree} holds no gocfdr run (no manifest.json in it or its subfolders)",
                 path=name.upper(),
             )
-    result = compare_trees(Path(args.committed), Path(args.fresh), exact=args.exact)
+    result = compare_trees(
+        Path(args.committed), Path(args.fresh), exact=args.exact, skip=tuple(args.skip)
+    )
     print("\n".join(result.lines()))
     return EXIT_OK if result.ok else EXIT_RESULTS_DIFFER
 

@@ -172,6 +172,14 @@ def _add_folder_parsers(sub: Any) -> None:
         action="store_true",
         help="ask for identical results (same lock, same machine), not the tolerances",
     )
+    p.add_argument(
+        "--skip",
+        action="append",
+        default=[],
+        metavar="GROUP/NAME",
+        help="a committed run the fresh tree need not hold (repeatable), e.g. "
+        "paper/cosim_task_level_slm, which make reports leaves out (its model runs in the loop)",
+    )
     p.set_defaults(func=commands.cmd_diff)
 
     p = sub.add_parser(

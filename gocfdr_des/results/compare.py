@@ -12,7 +12,9 @@ Each run folder (one with a ``manifest.json``) gets one verdict:
   arithmetic or in MuJoCo can flip one grasp, so its episodes are promised only as a
   statistical population across machines;
 - ``differs``: neither; the first differences are named;
-- ``missing``: a committed run the fresh tree does not have.
+- ``missing``: a committed run the fresh tree does not have;
+- ``skipped``: a committed run the fresh tree does not have and need not (``skip``: a run
+  the batch leaves out, such as one with a language model in the loop).
 
 Loose files (``CLAIMS.md``, the perception table) are compared as text; a ``CLAIMS.md``
 whose co-simulation inputs were reproduced only statistically is ``derived`` when its
@@ -25,6 +27,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from gocfdr_des.errors import ScenarioError
 from gocfdr_des.results.compare_files import IMAGE_SUFFIXES, file_difference, same_bytes
 from gocfdr_des.results.environment import differences
 from gocfdr_des.safe_read import MAX_LISTING_BYTES, read_csv_limited, read_json_limited
@@ -50,7 +53,7 @@ class Verdict:
 
     @property
     def ok(self) -> bool:
-        return self.verdict in {"identical", "reproduced", "derived"}
+        return self.verdict in {"identical", "reproduced", "derived", "skipped"}
 
     def line(self) -> str:
         detail = f": {'; '.join(self.details)}" if self.details else ""
@@ -180,16 +183,28 @@ def _recorded_environment(runs: dict[str, Path]) -> dict[str, Any] | None:
     return next((env for env in recorded if env), None)
 
 
-def compare_trees(committed: Path, fresh: Path, *, exact: bool = False) -> TreeComparison:
+def compare_trees(
+    committed: Path, fresh: Path, *, exact: bool = False, skip: tuple[str, ...] = ()
+) -> TreeComparison:
     """Every run folder and loose report of ``fresh`` against ``committed`` (a committed run
-    the fresh tree lacks is ``missing``; loose files only the committed tree has, such as
-    ``BENCHMARKS.md``, are not results of the run and are skipped)."""
+    the fresh tree lacks is ``missing``, unless ``skip`` names it: a run this batch leaves
+    out, such as one with a language model in the loop; loose files only the committed tree
+    has, such as ``BENCHMARKS.md``, are not results of the run and are skipped)."""
     old_runs, new_runs = _run_folders(committed), _run_folders(fresh)
+    unknown = [name for name in skip if name not in old_runs]
+    if unknown:
+        raise ScenarioError(
+            f"--skip {unknown[0]!r} names no committed run of {committed} (give group/name, "
+            "e.g. paper/cosim_task_level_slm)",
+            path="--skip",
+        )
     out = TreeComparison(
         environment=differences(_recorded_environment(old_runs), _recorded_environment(new_runs))
     )
     for name in sorted(old_runs | new_runs):
-        if name not in new_runs:
+        if name in skip and name not in new_runs:
+            out.verdicts.append(Verdict(name, "skipped", ("not run by this batch",)))
+        elif name not in new_runs:
             out.verdicts.append(Verdict(name, "missing"))
         elif name not in old_runs:
             out.verdicts.append(Verdict(name, "differs", ("no committed run of this name",)))

@@ -79,6 +79,22 @@ def test_diff_cli_exits_1_on_a_result_that_differs_and_names_it(quick_runs, tmp_
     assert "differs    paper/table2_rgbd: thresholds.json" in out
 
 
+def test_a_committed_run_the_batch_leaves_out_is_missing_unless_skipped(
+    quick_runs, tmp_path, capsys
+):
+    a, b = quick_runs
+    extra = tmp_path / "committed"
+    shutil.copytree(a, extra)
+    shutil.copytree(a / "paper" / "table2_rgbd", extra / "paper" / "model_run")
+    capsys.readouterr()
+    assert main(["diff", str(extra), str(b)]) == 1
+    assert "missing    paper/model_run" in capsys.readouterr().out
+    assert main(["diff", str(extra), str(b), "--skip", "paper/model_run"]) == 0
+    assert "skipped    paper/model_run: not run by this batch" in capsys.readouterr().out
+    assert main(["diff", str(extra), str(b), "--skip", "paper/typo"]) == 2
+    assert "--skip 'paper/typo' names no committed run" in capsys.readouterr().err
+
+
 def test_printed_numbers_may_flip_their_last_rounded_digit_only() -> None:
     assert numbers_close("6.224777626", "6.224777625", 1e-9)  # %.10g of two close values
     assert numbers_close("23.7", "23.8", 1e-9)  # one unit in the last printed digit
