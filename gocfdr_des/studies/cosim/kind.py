@@ -7,7 +7,8 @@ detection / stop / execution times with CIs, rounds, real-time factor),
 ``cosim_stages.csv`` (with each row's FDR category), ``reconciliation.csv`` (the FDR DES of
 the same points beside the co-simulation, category by category, with the causes),
 ``motion_durations/`` (the measured recovery-motion durations per
-task, fault type and framework, with ``index.csv``: what ``fdr.recovery_motions`` reads),
+task, fault type and framework, with ``index.csv``: what ``fdr.recovery_motions`` reads;
+not for a run with ``fdr.variant`` labels, whose motions have no key of their own),
 ``media/`` (keyframes and a GIF per rendered episode),
 ``cosim_success_fdr.png`` and ``report.md``.
 """
@@ -22,7 +23,7 @@ from gocfdr_des.results import files
 from gocfdr_des.results.store import RunStore
 from gocfdr_des.scenario.loader import Scenario
 from gocfdr_des.studies import sweep
-from gocfdr_des.studies.cosim.motions import motion_samples, write_motion_files
+from gocfdr_des.studies.cosim.motions import has_variants, motion_samples, write_motion_files
 from gocfdr_des.studies.cosim.point import CosimPayload, simulate_cosim_point
 from gocfdr_des.studies.cosim.reconcile import cosim_categories, des_categories, reconcile
 from gocfdr_des.studies.cosim.report import write_cosim_reports
@@ -95,8 +96,9 @@ def write(scenario: Scenario, result: CosimRunResult, out_dir: Path) -> None:
     runs.write_table(files.BREAKDOWN_CSV, breakdown)
     runs.write_json(files.THRESHOLDS_JSON, sweep.base_thresholds(scenario))
     runs.write_table(files.RECONCILIATION_CSV, tables["reconciliation"])
-    samples = motion_samples(tables["episodes"], tables["stages"])
-    write_motion_files(samples, runs.path(files.MOTION_DURATIONS_DIR), scenario.spec.name)
+    if not has_variants(tables["episodes"]):  # a variant's motions have no file of their own
+        samples = motion_samples(tables["episodes"], tables["stages"])
+        write_motion_files(samples, runs.path(files.MOTION_DURATIONS_DIR), scenario.spec.name)
 
 
 KIND = StudyKind(

@@ -31,9 +31,17 @@ from gocfdr_des.safe_read import read_csv_limited
 from gocfdr_des.scenario.motions import INDEX_COLUMNS, INDEX_NAME, motion_file_name
 from gocfdr_des.vocabulary import FAULT_LEVEL
 
-__all__ = ["export_motions", "motion_samples", "write_motion_files"]
+__all__ = ["export_motions", "has_variants", "motion_samples", "write_motion_files"]
 
 Key = tuple[str, str, str]  # task, fault, framework
+
+
+def has_variants(episodes: pd.DataFrame) -> bool:
+    """Whether a run's episodes carry ``fdr.variant`` labels (its motions have no key)."""
+    return bool(
+        "variant" in episodes.columns
+        and episodes["variant"].astype("string").fillna("").ne("").any()
+    )
 
 
 def motion_samples(episodes: pd.DataFrame, stages: pd.DataFrame) -> dict[Key, list[float]]:
@@ -42,10 +50,7 @@ def motion_samples(episodes: pd.DataFrame, stages: pd.DataFrame) -> dict[Key, li
 
     Raises ``ValueError`` when the run has variants (a variant's motions have no key here).
     """
-    if (
-        "variant" in episodes.columns
-        and episodes["variant"].astype("string").fillna("").ne("").any()
-    ):
+    if has_variants(episodes):
         raise ValueError(
             "recovery motions are keyed by task, fault and framework: a run with "
             "variants has no file per variant"

@@ -14,6 +14,7 @@ import pandas as pd
 
 from gocfdr_des.errors import ScenarioError
 from gocfdr_des.results import files, store
+from gocfdr_des.results.paired import paired_markdown, paired_outcomes
 from gocfdr_des.results.provenance import environment_section, overrides_note, paper_warning
 from gocfdr_des.studies.cosim.reconcile import reconciliation_markdown
 from gocfdr_des.vocabulary import PROPOSED_FRAMEWORK, recovery_information_source
@@ -260,6 +261,7 @@ def write_cosim_reports(out_dir: str | Path) -> Path:
         f"![success]({files.COSIM_PNG})\n",
     ]
     sections += _success_sections(runs, summary, manifest)
+    sections += _paired_sections(episodes)
     sections += _reconciliation_sections(runs)
     if "twin_disagreements" in episodes.columns:
         sections += ["## Digital twin from contours\n", twin_comparison_line(episodes)]
@@ -294,6 +296,23 @@ def _success_sections(runs: store.RunStore, summary: pd.DataFrame, manifest: dic
         "planner rebuilds the scene from its own observation only).\n",
         paper_warning(manifest),
         comparison,
+    ]
+
+
+def _paired_sections(episodes: pd.DataFrame) -> list:
+    """The recovery model against the teacher on the same episodes ([] without a pairing)."""
+    table = paired_outcomes(episodes)
+    if table.empty:
+        return []
+    return [
+        "## The recovery model against the teacher, episode by episode\n",
+        "The points that differ only in `cosim.recovery_model` ran the same replications: "
+        "replication r starts from the same scene, fault and fault time under the model "
+        "and under the teacher (the symbolic replanner on the physics state), so their "
+        "outcomes are paired. McNemar p: the exact two-sided test of the discordant pairs "
+        "(`results/paired.py`). An invalid answer (one the twin's check rejects) "
+        "runs as it is, unless `fdr.goc.teacher` names a teacher to take over.\n",
+        paired_markdown(table),
     ]
 
 
