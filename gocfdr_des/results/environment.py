@@ -40,6 +40,9 @@ RESULT_PACKAGES = (
     "transformers",
     "peft",
     "tokenizers",
+    "ctranslate2",  # the recovery SLM's in-loop engines and its constrained decoding
+    "llama-cpp-python",
+    "xgrammar",
 )
 
 #: environment variables that change which kernels numpy, OpenBLAS or OpenMP run
