@@ -12,10 +12,14 @@ NEW_VENV = $(PYTHON) -m venv $(VENV) && \
 	$(BIN)/python -m pip install --quiet --require-hashes --no-deps -r requirements/build.txt
 LOCKED = $(BIN)/python -m pip install --quiet --no-compile --require-hashes --no-deps
 EDITABLE = $(BIN)/python -m pip install --quiet --no-deps --no-build-isolation -e .
-PAPER_SCENARIOS := $(wildcard scenarios/paper/*.yaml)
+# scenarios with the recovery SLM in the loop: minutes of model inference, so make reports
+# leaves them out (make slm-loop runs them; their committed runs are skipped by the diff)
+MODEL_SCENARIOS := scenarios/paper/cosim_task_level_slm.yaml
+MODEL_RUNS := $(foreach s,$(MODEL_SCENARIOS),paper/$(basename $(notdir $(s))))
+PAPER_SCENARIOS := $(filter-out $(MODEL_SCENARIOS),$(wildcard scenarios/paper/*.yaml))
 EXAMPLE_SCENARIOS := $(wildcard scenarios/examples/*.yaml)
 
-.PHONY: setup setup-llama reports refresh-reports test repro-check lint lock docs bench slm-model clean profiles \
+.PHONY: setup setup-llama reports refresh-reports slm-loop refresh-slm-loop test repro-check lint lock docs bench slm-model clean profiles \
 	projected-profiles projection-table conv-calibration projection-validation
 
 $(BASE_STAMP): pyproject.toml requirements/base.txt requirements/build.txt
@@ -53,13 +57,27 @@ reports: $(BASE_STAMP)
 	$(MAKE) --no-print-directory projection-table PERCEPTION_OUT=$(REPORTS_OUT)/perception
 	$(MAKE) --no-print-directory projection-validation PERCEPTION_OUT=$(REPORTS_OUT)/perception
 	@echo "reports written under $(REPORTS_OUT)/; compared with the committed reports/:"
-	$(BIN)/gocfdr diff reports $(REPORTS_OUT)
+	$(BIN)/gocfdr diff reports $(REPORTS_OUT) $(foreach r,$(MODEL_RUNS),--skip $(r))
 
 # Rewrite the committed reports/ (after a change of results; commit what it changes).
 refresh-reports: $(BASE_STAMP)
 	$(BATCH) --out-root reports --force
 	$(MAKE) --no-print-directory projection-table PERCEPTION_OUT=reports/perception
 	$(MAKE) --no-print-directory projection-validation PERCEPTION_OUT=reports/perception
+
+# GoC's task-level recovery from the recovery SLM's own commands in the co-simulation (the
+# committed adapter of models/slm on GOCFDR_SLM_ENGINE, ct2-int8 by default; minutes on
+# 2 cores) into a fresh $(SLM_LOOP_OUT), compared with the committed run; refresh-slm-loop
+# rewrites the committed one
+SLM_LOOP_OUT ?= out/slm-loop
+SLM_BATCH = MPLBACKEND=Agg MUJOCO_GL=egl $(BIN)/gocfdr batch $(MODEL_SCENARIOS)
+slm-loop: $(STAMP)
+	rm -rf $(SLM_LOOP_OUT)
+	$(SLM_BATCH) --out-root $(SLM_LOOP_OUT)
+	$(foreach r,$(MODEL_RUNS),$(BIN)/gocfdr diff reports/$(r) $(SLM_LOOP_OUT)/$(r) &&) true
+
+refresh-slm-loop: $(STAMP)
+	$(SLM_BATCH) --out-root reports --force
 
 # The measured and projected perception profiles (minutes: renders and runs the pipeline;
 # not part of `make reports`) and the table that sets them against Table II

@@ -19,7 +19,14 @@ def main(argv: list[str]) -> int:
     if len(argv) != 2:
         print(__doc__.splitlines()[2])
         return 2
-    result = compare_trees(Path(argv[0]), Path(argv[1]), exact=True)
+    before, after = Path(argv[0]), Path(argv[1])
+    # the runs with the recovery SLM in the loop (*_slm) are left out by regen_reports.sh
+    model_runs = tuple(
+        p.parent.relative_to(before).as_posix()
+        for p in before.glob("*/*_slm/manifest.json")
+        if not (after / p.parent.relative_to(before)).is_dir()
+    )
+    result = compare_trees(before, after, exact=True, skip=model_runs)
     print("\n".join(result.lines()))
     return 0 if result.ok else 1
 

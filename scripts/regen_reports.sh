@@ -12,8 +12,13 @@ py=${PYTHON:-.venv/bin/python}
 export MPLBACKEND=Agg MUJOCO_GL=${MUJOCO_GL:-egl}
 mkdir -p "$out"
 # the same batch as make reports (cheapest first), into OUT/<group>/<name>/
+# (not the scenarios with the recovery SLM in the loop, *_slm.yaml: make slm-loop)
+scenarios=()
+for f in scenarios/paper/*.yaml scenarios/examples/*.yaml; do
+  [[ $f == *_slm.yaml ]] || scenarios+=("$f")
+done
 PYTHONPATH="$PWD${PYTHONPATH:+:$PYTHONPATH}" "$py" -m gocfdr_des batch \
-  scenarios/paper/*.yaml scenarios/examples/*.yaml --out-root "$out" --force
+  "${scenarios[@]}" --out-root "$out" --force
 if [ -n "$ref" ]; then
   "$py" scripts/diff_reports.py "$ref" "$out"
 fi

@@ -1,0 +1,28 @@
+# GoC's task-level recovery from the recovery SLM's own commands (paper Sec. IV-D/IV-E): the
+# LoRA adapter of models/slm (SmolLM2-135M-Instruct, distilled from the symbolic teacher)
+# answers GoC's prompt on the 3D-SG at each stop, and its command runs in physics; an
+# answer the twin's check rejects is executed as it is and fails (no teacher: none is named
+# in fdr.goc.teacher). Each point is paired with the teacher's row on the same episodes
+# (cosim.recovery_model: null, the symbolic replanner on the physics state), the reference.
+#
+# The edge time of every call is the inference cost model of fdr.goc.task_model, the paper's
+# Llama-3.2-1B on the paper's 4 x A100 (fdr_frameworks.yaml); the SLM's wall time on this
+# machine is recorded beside it (episode timing), never in the result tables.
+#
+# It runs the model, so `make reports` leaves it out: `make slm-loop` writes the committed
+# reports/paper/cosim_task_level_slm (minutes on 2 cores; GOCFDR_SLM_ENGINE picks the
+# engine, ct2-int8 by default).
+base: cosim_task_level.yaml
+name: cosim_task_level_slm
+description: >-
+  MuJoCo co-simulation of task-level faults with GoC's recovery commands from the LoRA
+  recovery SLM, beside the symbolic teacher on the same episodes.
+cosim:
+  render: {episodes: 0}
+report: {claims: false}            # CLAIMS.md judges the shipped runs, not this one
+sweep:
+  grid:
+    fdr.task: [workpiece_sorting, grocery_packing, parcel_palletising]
+  zip:
+    cosim.recovery_model: [null, smollm2-135m-recovery]
+    fdr.variant: [goc + teacher, goc + LoRA SLM]
