@@ -67,6 +67,14 @@ class StageCount:
 
 
 TORCH_METHOD = "torch.utils.flop_counter"
+GRAPH_METHOD = "onnx graph (onnx-tool MACs x 2; node input + output bytes)"
+"""The count of an ONNX network's graph (:mod:`.onnx_segmenter`)."""
+
+
+def is_network_count(method: str) -> bool:
+    """Whether a count of this ``method`` is a network's (torch's counter or an ONNX graph,
+    possibly with the torch pre/post-processing around it), not a stated NumPy count."""
+    return method == TORCH_METHOD or method.startswith(GRAPH_METHOD)
 
 
 def _tensor_bytes(values: Iterable[Any]) -> float:

@@ -146,8 +146,27 @@ def _publish(args: argparse.Namespace) -> int:
     return 0
 
 
+def _export_onnx(args: argparse.Namespace) -> int:
+    from gocfdr_des.errors import ScenarioError
+    from gocfdr_des.perception.onnx_segmenter import INSTALL_HINT, onnx_available
+
+    if not str(args.out).endswith(".onnx"):
+        raise ScenarioError(f"{str(args.out)[:200]!r} must end in .onnx", path="--out")
+    out = check_out_file(args.out, "perception export-onnx", ours=lambda _: False, force=args.force)
+    if not onnx_available():
+        raise ScenarioError(INSTALL_HINT, path="--out")
+    from gocfdr_des.perception.onnx_export import export_segnet
+    from gocfdr_des.perception.weights import load_segnet
+
+    weights = Path(args.weights) / "segnet.pt"
+    export_segnet(load_segnet(weights), out)
+    print(f"wrote {out} (the SegNet of {weights})")
+    return 0
+
+
 def add_nets_parsers(sub) -> None:
-    """Register ``train``, ``evaluate`` and ``publish`` on the ``gocfdr perception`` subparsers."""
+    """Register ``train``, ``evaluate``, ``publish`` and ``export-onnx`` on the ``gocfdr
+    perception`` subparsers."""
     t = sub.add_parser("train", help="train the segmentation and scene-graph networks")
     t.add_argument("--data", required=True, help="a `gocfdr perception dataset` folder")
     t.add_argument("--out", required=True, help="run folder (checkpoints; a rerun resumes)")
@@ -207,9 +226,24 @@ def add_nets_parsers(sub) -> None:
     add_force_argument(p)
     p.set_defaults(func=NETS_COMMANDS["publish"])
 
+    x = sub.add_parser(
+        "export-onnx",
+        help="write the SegNet as an ONNX file of the contract gocfdr profile "
+        "--segmentation reads (docs/perception.md)",
+    )
+    x.add_argument("--weights", default="models/perception", help="folder of segnet.pt")
+    x.add_argument("--out", required=True, help="the .onnx file to write")
+    add_force_argument(x)
+    x.set_defaults(func=NETS_COMMANDS["export-onnx"])
+
 
 NETS_COMMANDS = {
     name: with_private_torch_caches(command)
-    for name, command in (("train", _train), ("evaluate", _evaluate), ("publish", _publish))
+    for name, command in (
+        ("train", _train),
+        ("evaluate", _evaluate),
+        ("publish", _publish),
+        ("export-onnx", _export_onnx),
+    )
 }
 """Subcommand -> runner, for :func:`gocfdr_des.perception.cli.run_perception`."""

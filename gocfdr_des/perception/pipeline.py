@@ -56,6 +56,10 @@ EDGE_OPERATORS_PER_OBJECT = 3
 
 
 class Segmenter(Protocol):
+    """The segmentation stage: the torch SegNet, or a user's ONNX file
+    (:class:`~gocfdr_des.perception.onnx_segmenter.OnnxSegmenter`, which also offers
+    ``counted_segment``: its work counted from the graph, not by torch's counters)."""
+
     def segment(self, rgb: np.ndarray, depth_m: np.ndarray) -> InstanceMasks: ...
 
 
@@ -156,7 +160,11 @@ class GocPipeline:
     # -- counted run -------------------------------------------------------------------
     def count(self, frame: RgbdFrame) -> dict[str, StageCount]:
         """The work of every stage on ``frame`` (module doc), untimed."""
-        seg, masks = count_torch("segmentation", lambda: self._segment(frame))
+        counted = getattr(self.segnet, "counted_segment", None)  # an ONNX graph counts itself
+        if counted is not None:
+            seg, masks = counted(frame.rgb, frame.depth_m)
+        else:
+            seg, masks = count_torch("segmentation", lambda: self._segment(frame))
         clouds = self._back_project(frame, masks)
         pixels = int(np.count_nonzero((masks.ids > 0) & (frame.depth_m > 0)))
         back = stated_count(

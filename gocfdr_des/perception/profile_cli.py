@@ -56,6 +56,13 @@ def add_profile_parser(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--warmup", type=int, default=2, help="untimed frames first")
     p.add_argument("--seed", type=int, default=20261215, help="seed of the rendered scenes")
     p.add_argument("--weights", default="models/perception", help="committed network folder")
+    p.add_argument(
+        "--segmentation",
+        default=None,
+        metavar="MODEL.onnx",
+        help="a segmentation network as an ONNX file (its contract: docs/perception.md), run "
+        "on ONNX Runtime and counted from its graph, in place of --weights' segnet.pt",
+    )
     p.add_argument("--threads", type=int, default=None, help="torch CPU threads (default 1 on cpu)")
     p.add_argument(
         "--data",
@@ -264,6 +271,7 @@ def _measure(args: argparse.Namespace) -> int:
             card=args.card or default_cpu_card(),
             threads=args.threads,
             data=Path(args.data) if args.data else None,
+            segmentation=Path(args.segmentation) if args.segmentation else None,
         )
     print(summary)
     return 0

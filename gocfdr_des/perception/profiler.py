@@ -238,19 +238,22 @@ def run_profile(
     card: str,
     threads: int | None = None,
     data: Path | None = None,
+    segmentation: Path | None = None,
 ) -> str:
     """``gocfdr profile``: render, measure, count and write the profile folder ``out``
-    (:mod:`.profile_files`); returns a one-screen summary."""
+    (:mod:`.profile_files`); returns a one-screen summary. ``segmentation``: a user's ONNX
+    segmentation network (:mod:`.onnx_segmenter`) in place of ``weights/segnet.pt``."""
     import tempfile
 
     import torch
 
     from gocfdr_des.perception.evaluate import evaluate_frames
     from gocfdr_des.perception.representations import frame_representation_bytes
-    from gocfdr_des.perception.weights import load_segnet, load_sgnet
+    from gocfdr_des.perception.weights import load_sgnet
 
-    _check_and_set_threads(weights, device, threads)
-    segnet = load_segnet(weights / "segnet.pt", device)  # a bad file is refused before rendering
+    _check_and_set_threads(weights, device, threads, onnx=segmentation is not None)
+    # a bad file is refused before rendering
+    segnet = _segmenter(weights, device, segmentation)
     sgnet = load_sgnet(weights / "sgnet.pt", device)
     with tempfile.TemporaryDirectory(prefix="gocfdr-profile-") as tmp:
         folder = data or Path(tmp) / "frames"
@@ -274,9 +277,11 @@ def run_profile(
         out,
         name=f"{card}-measured" if device == "cpu" else f"{card}-cuda-measured",
         description=f"GoC perception pipeline measured on {card} ({device}), "
-        f"{resolution[0]}x{resolution[1]}",
+        f"{resolution[0]}x{resolution[1]}"
+        + (f", segmentation {segmentation.name} on ONNX Runtime" if segmentation else ""),
         source=f"gocfdr profile --device {device} --resolution {resolution[0]}x"
-        f"{resolution[1]} --frames {frames} --warmup {warmup} --seed {seed}",
+        f"{resolution[1]} --frames {frames} --warmup {warmup} --seed {seed}"
+        + (f" --segmentation {segmentation.name}" if segmentation else ""),
         samples_s=run.samples_s,
         comment=provenance_comment(device, resolution, frames, warmup),
     )
@@ -294,6 +299,7 @@ def run_profile(
             "split": "profiled frames (rendered by gocfdr profile, not a held-out split)",
             "dataset": {"seed": seed, "resolution": list(resolution), "frames": frames},
             "weights": str(weights),
+            **({"segmentation": str(segmentation)} if segmentation else {}),
         }
     )
     pf.write_json(out / pf.ACCURACY_JSON, accuracy)
@@ -301,11 +307,26 @@ def run_profile(
     return "\n".join([head, *_summary_lines(run), f"wrote {out}"])
 
 
-def _check_and_set_threads(weights: Path, device: str, threads: int | None) -> None:
-    """Refuse missing weights or an absent CUDA device, then set torch's threads."""
+def _segmenter(weights: Path, device: str, segmentation: Path | None):
+    """The committed SegNet, or the user's ONNX network on ONNX Runtime."""
+    if segmentation is not None:
+        from gocfdr_des.perception.onnx_segmenter import load_onnx_segmenter
+
+        return load_onnx_segmenter(segmentation, device)
+    from gocfdr_des.perception.weights import load_segnet
+
+    return load_segnet(weights / "segnet.pt", device)
+
+
+def _check_and_set_threads(
+    weights: Path, device: str, threads: int | None, *, onnx: bool = False
+) -> None:
+    """Refuse missing weights (no segnet.pt needed with an ONNX segmentation) or an absent
+    CUDA device, then set torch's threads."""
     import torch
 
-    missing = [n for n in ("segnet.pt", "sgnet.pt") if not (weights / n).is_file()]
+    needed = ("sgnet.pt",) if onnx else ("segnet.pt", "sgnet.pt")
+    missing = [n for n in needed if not (weights / n).is_file()]
     if missing:
         raise ScenarioError(
             f"{weights} has no {', '.join(missing)} (train with gocfdr perception train)",

@@ -28,7 +28,7 @@ from typing import Any
 import numpy as np
 
 from gocfdr_des.perception import profile_files as pf
-from gocfdr_des.perception.flops import TORCH_METHOD, StageCount
+from gocfdr_des.perception.flops import StageCount, is_network_count
 from gocfdr_des.perception.roofline import (
     KERNEL_CLASS_NOTES,
     KERNEL_CLASS_ROOF,
@@ -133,11 +133,11 @@ def stage_efficiencies(
         raise ValueError(f"stated_efficiency {stated_efficiency!r} must be 'torch' or 'own'")
     eff = calibrate(means, measured_s, here)
     origin = {s: "own" for s in means}
-    torch_stages = [s for s, c in means.items() if c.method == TORCH_METHOD]
+    torch_stages = [s for s, c in means.items() if is_network_count(c.method)]
     if stated_efficiency == "torch" and torch_stages:
         median = float(np.median([eff[s].compute for s in torch_stages]))
         for stage, count in means.items():
-            if count.method != TORCH_METHOD:
+            if not is_network_count(count.method):
                 eff[stage] = Efficiency(median, median)
                 origin[stage] = "median of the torch stages"
     return eff, origin

@@ -47,7 +47,7 @@ import numpy as np
 
 from gocfdr_des.compute.cards import hardware_card
 from gocfdr_des.errors import ScenarioError
-from gocfdr_des.perception.flops import TORCH_METHOD, StageCount
+from gocfdr_des.perception.flops import StageCount, is_network_count
 
 #: the kinds of kernel a stage is made of, and the roof its measured time calibrates
 NETWORK_KERNELS = "network"
@@ -155,9 +155,9 @@ def calibrate(
 
 
 def kernel_class(count: StageCount) -> str:
-    """``network`` for a stage counted by the torch FLOP counter, ``array`` for a stage
-    with a stated (NumPy) count."""
-    return NETWORK_KERNELS if count.method == TORCH_METHOD else ARRAY_KERNELS
+    """``network`` for a stage counted by the torch FLOP counter or from an ONNX graph,
+    ``array`` for a stage with a stated (NumPy) count."""
+    return NETWORK_KERNELS if is_network_count(count.method) else ARRAY_KERNELS
 
 
 def calibrate_by_kernel_class(

@@ -192,22 +192,32 @@ class SegNet:
         The frame is downsampled to the net's resolution; the masks come back at the frame's.
         Instances are the classes with at least ``config.min_pixels`` pixels, in class order.
         """
-        logits = self.logits(rgb, depth_m)
-        prob = torch.softmax(logits, dim=0)
-        best_p, cls = prob.max(dim=0)
-        cls_np = cls.cpu().numpy()
-        counts = np.bincount(cls_np.ravel(), minlength=self.config.n_classes)
-        present = [
-            c for c in range(1, self.config.n_classes) if counts[c] >= self.config.min_pixels
-        ]
-        lut = np.zeros(self.config.n_classes, dtype=np.int32)
-        lut[present] = np.arange(1, len(present) + 1, dtype=np.int32)
-        ids = lut[cls_np]
-        sums = torch.zeros(self.config.n_classes, dtype=torch.float64, device=best_p.device)
-        sums.index_add_(0, cls.ravel(), best_p.ravel().double())
-        mean_p = (sums.cpu().numpy() / np.maximum(counts, 1)).astype(np.float32)
-        return InstanceMasks(
-            ids=ids,
-            labels=tuple(self.config.classes[c - 1] for c in present),
-            scores=mean_p[present].astype(np.float32),
+        return masks_from_logits(
+            self.logits(rgb, depth_m), self.config.classes, self.config.min_pixels
         )
+
+
+def masks_from_logits(
+    logits: torch.Tensor, classes: Sequence[str], min_pixels: int
+) -> InstanceMasks:
+    """Instance masks from ``(K, H, W)`` class logits (class 0 the background, class ``k``
+    the node ``classes[k - 1]``): each pixel's most probable class; the classes with at
+    least ``min_pixels`` pixels are the instances, in class order, each scored by its
+    pixels' mean probability."""
+    n_classes = len(classes) + 1
+    prob = torch.softmax(logits, dim=0)
+    best_p, cls = prob.max(dim=0)
+    cls_np = cls.cpu().numpy()
+    counts = np.bincount(cls_np.ravel(), minlength=n_classes)
+    present = [c for c in range(1, n_classes) if counts[c] >= min_pixels]
+    lut = np.zeros(n_classes, dtype=np.int32)
+    lut[present] = np.arange(1, len(present) + 1, dtype=np.int32)
+    ids = lut[cls_np]
+    sums = torch.zeros(n_classes, dtype=torch.float64, device=best_p.device)
+    sums.index_add_(0, cls.ravel(), best_p.ravel().double())
+    mean_p = (sums.cpu().numpy() / np.maximum(counts, 1)).astype(np.float32)
+    return InstanceMasks(
+        ids=ids,
+        labels=tuple(classes[c - 1] for c in present),
+        scores=mean_p[present].astype(np.float32),
+    )
