@@ -128,7 +128,8 @@ def _add_table_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--calibration",
         default="reports/perception/conv_calibration.json",
-        help="with --validate: the calibration JSON (gocfdr profile --calibrate)",
+        help="with --validate: the calibration JSON (gocfdr profile --calibrate); with --from: "
+        "its validated error goes into projection.json when the file exists",
     )
     p.add_argument(
         "--title",
@@ -209,6 +210,17 @@ def _validation(args: argparse.Namespace) -> int:
     return 0
 
 
+def _validated_error(args: argparse.Namespace) -> dict | None:
+    """The validated error of ``--calibration`` for a projection (None without the file:
+    the projection then carries none, and says so by the key's absence)."""
+    calibration = Path(args.calibration)
+    if not calibration.is_file():
+        return None
+    from gocfdr_des.perception.projection_validation import validated_error
+
+    return validated_error(calibration)
+
+
 def _project(args: argparse.Namespace) -> int:
     from gocfdr_des.perception.projection import project_profile
 
@@ -232,6 +244,7 @@ def _project(args: argparse.Namespace) -> int:
             servers=args.servers,
             efficiency=args.efficiency,
             stated_efficiency=args.stated_efficiency,
+            validation=_validated_error(args),
         )
     for stage, entry in doc["stages"].items():
         print(

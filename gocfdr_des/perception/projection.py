@@ -191,9 +191,13 @@ def project_profile(
     servers: int = 1,
     efficiency: str = KERNEL_CLASS,
     stated_efficiency: str = "torch",
+    validation: Mapping[str, Any] | None = None,
 ) -> dict[str, Any]:
     """Project the measured profile in ``source`` onto ``target_card`` (module doc) and
     write a profile folder in ``out``; returns the ``projection.json`` document.
+
+    ``validation``: the validated error the projection carries as its uncertainty
+    (:func:`.projection_validation.validated_error`), written beside the stages.
 
     ``efficiency``: ``kernel-class`` (default) or ``roof-fraction`` (module doc).
     ``stated_efficiency`` (``roof-fraction`` only): what the NumPy stages attain on the
@@ -220,6 +224,7 @@ def project_profile(
         "stages": _stage_entries(
             means, measured, efficiencies, origin, samples, target, efficiency
         ),
+        **({"validated_error": dict(validation)} if validation else {}),
     }
     flags = f"--efficiency {efficiency}" + (
         f" --stated-efficiency {stated_efficiency}" if efficiency == ROOF_FRACTION else ""
@@ -255,6 +260,13 @@ def _write_projected_folder(
         f"{doc['card']['name']} ({doc['device']}), not a measurement.\n"
         f"{projection['assumption']}"
     )
+    error = projection.get("validated_error")
+    if error:
+        low, high = error["ratio_range"]
+        comment += (
+            f"\nValidated error (network stages, projected / published YOLO11n-seg times): "
+            f"ratios {low:g} to {high:g}, a factor of {error['factor']:g} either way."
+        )
     pf.write_profile_yaml(
         out,
         name=name,
@@ -281,11 +293,18 @@ SHIPPED_PROJECTIONS: dict[str, tuple[str, int, str]] = {
 
 
 def reproject_shipped(
-    profiles: Path, out: Path, efficiency: str = KERNEL_CLASS
+    profiles: Path,
+    out: Path,
+    efficiency: str = KERNEL_CLASS,
+    calibration: Path | None = None,
 ) -> dict[str, dict[str, Any]]:
     """Project ``profiles/cpu_measured`` onto every card of :data:`SHIPPED_PROJECTIONS`
     into ``out/<folder>`` (``out = profiles`` rewrites the shipped ones, as ``make
-    projected-profiles`` does); returns each folder's ``projection.json`` document."""
+    projected-profiles`` does), each with the validated error of ``calibration`` when
+    given; returns each folder's ``projection.json`` document."""
+    from gocfdr_des.perception.projection_validation import validated_error
+
+    validation = validated_error(calibration) if calibration is not None else None
     docs = {}
     for folder, (card, servers, name) in SHIPPED_PROJECTIONS.items():
         docs[folder] = project_profile(
@@ -296,6 +315,7 @@ def reproject_shipped(
             description=f"{card} (fp32), projected by roofline from the measured cpu_measured",
             servers=servers,
             efficiency=efficiency,
+            validation=validation,
         )
     return docs
 

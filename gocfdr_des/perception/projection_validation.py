@@ -449,6 +449,27 @@ def _source_line(row: ValidationRow) -> str:
     )
 
 
+def validated_error(calibration_path: Path) -> dict[str, Any]:
+    """What a projected profile carries as its uncertainty: the network roofline's
+    projected-over-published ratio of every published pair (calibration of one thread, as
+    :func:`validation_markdown`'s first ratio column), their range and the factor it
+    spans either way. Only the network stages are validated so; the NumPy stages are not."""
+    calibration = pf.read_json(calibration_path)
+    rows = validation_rows(calibration, published_timings())
+    threads = CALIBRATION_THREADS[0]
+    ratios = {row.timing.key: round(row.ratio(threads), 4) for row in rows}
+    low, high = min(ratios.values()), max(ratios.values())
+    return {
+        "calibration": calibration_path.name,
+        "ratio_projected_over_published": ratios,
+        "ratio_range": [low, high],
+        "factor": round(max(high, 1 / low), 2),
+        "applies_to": "the network stages (segmentation, sg_extraction): the roofline of "
+        "the YOLO11n-seg-cost network against published YOLO11n-seg times "
+        "(reports/perception/projection_validation.md); the NumPy stages are not validated",
+    }
+
+
 def write_validation_table(out: Path, calibration_path: Path) -> str:
     """:func:`validation_markdown` of the calibration file, written to ``out``; a file that
     is not a calibration document is a :class:`ScenarioError` naming it."""

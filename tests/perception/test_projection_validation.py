@@ -110,3 +110,19 @@ def test_validate_command_writes_the_table(tmp_path: Path) -> None:
     assert out.read_text(encoding="utf-8") == TABLE.read_text(encoding="utf-8")
     missing = ["profile", "--validate", "--calibration", str(tmp_path / "no.json")]
     assert main([*missing, "--out", str(out)]) == 2
+
+
+def test_a_projected_profile_carries_the_validated_error(tmp_path: Path) -> None:
+    """The error a projection carries is the validation table's ratios, their range and the
+    factor it spans either way (1 thread's calibration, the table's first ratio column)."""
+    from gocfdr_des.perception.projection import reproject_shipped
+
+    error = pv.validated_error(CALIBRATION)
+    rows = pv.validation_rows(pf.read_json(CALIBRATION), pv.published_timings())
+    ratios = [row.ratio(pv.CALIBRATION_THREADS[0]) for row in rows]
+    assert error["ratio_range"] == [round(min(ratios), 4), round(max(ratios), 4)]
+    assert error["factor"] == pytest.approx(max(max(ratios), 1 / min(ratios)), rel=1e-2)
+    docs = reproject_shipped(REPO / "scenarios" / "profiles", tmp_path, calibration=CALIBRATION)
+    for folder, doc in docs.items():
+        assert doc["validated_error"] == error
+        assert "Validated error" in (tmp_path / folder / pf.PROFILE_YAML).read_text()
