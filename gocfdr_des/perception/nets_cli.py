@@ -52,7 +52,32 @@ def _threads(args: argparse.Namespace) -> None:
         torch.set_num_threads(args.threads)
 
 
+def _seg_architecture(args: argparse.Namespace) -> dict:
+    """The segmentation net's architecture and input size from ``--seg-arch`` and
+    ``--seg-input`` (the defaults: the U-Net at 160x120; yolo11n at 320x224)."""
+    from gocfdr_des.errors import ScenarioError
+    from gocfdr_des.perception.cli import parse_resolution
+
+    default = "160x120" if args.seg_arch == "unet" else "320x224"
+    text = args.seg_input or default
+    try:
+        width, height = parse_resolution(text)
+    except ValueError:
+        raise ScenarioError(
+            f"{text[:40]!r} must look like WIDTHxHEIGHT, e.g. {default}", path="--seg-input"
+        ) from None
+    stride = 8 if args.seg_arch == "unet" else 32
+    if width % stride or height % stride or not (stride <= min(width, height) <= 4096):
+        raise ScenarioError(
+            f"{width}x{height} must be multiples of {stride} in [{stride}, 4096] for "
+            f"--seg-arch {args.seg_arch}",
+            path="--seg-input",
+        )
+    return {"seg_arch": args.seg_arch, "seg_width_px": width, "seg_height_px": height}
+
+
 def _train(args: argparse.Namespace) -> int:
+    architecture = _seg_architecture(args)  # the flags alone, before any file is read
     _check_args(args)
     folder = CommandFolder(args.out, "perception train", force=args.force)
     from gocfdr_des.perception.train import TrainConfig, train
@@ -66,6 +91,7 @@ def _train(args: argparse.Namespace) -> int:
         max_frames=args.max_frames,
         seg_batch=args.batch,
         sg_batch=args.batch,
+        **architecture,
     )
     nets = ("seg", "sg") if args.net == "both" else (args.net,)
     with folder as out:
@@ -175,6 +201,20 @@ def add_nets_parsers(sub) -> None:
         choices=("seg", "sg", "both"),
         default="both",
         help="which network to train: segmentation, scene graph, or both",
+    )
+    t.add_argument(
+        "--seg-arch",
+        choices=("unet", "yolo11n"),
+        default="unet",
+        help="segmentation network: the small U-Net, or yolo11n: YOLO11n-seg's backbone, "
+        "neck and a semantic head of its cost (perception/yolo_segnet.py)",
+    )
+    t.add_argument(
+        "--seg-input",
+        default=None,
+        metavar="WxH",
+        help="the segmentation net's input size (default 160x120 for unet, 320x224 for "
+        "yolo11n; frames are area-resampled to it)",
     )
     t.add_argument("--epochs", type=int, default=12, help="segmentation epochs")
     t.add_argument("--sg-epochs", type=int, default=60, help="scene-graph epochs")

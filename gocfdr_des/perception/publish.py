@@ -299,13 +299,24 @@ def _card_data(c: SimpleNamespace) -> list[str]:
     ]
 
 
+def _seg_architecture(cfg: dict[str, Any]) -> str:
+    """The card's words for the segmentation architecture of a run's train config."""
+    if cfg.get("seg_arch", "unet") == "yolo11n":
+        return (
+            "YOLO11n-seg's backbone and FPN/PAN neck with a semantic head of its cost "
+            "(`perception/yolo_segnet.py`; YOLO11n-seg published: 2.9 M parameters, "
+            "9.7-10.4 GFLOPs at 640)"
+        )
+    return f"U-Net, levels {cfg['seg_channels']}"
+
+
 def _card_networks(c: SimpleNamespace) -> list[str]:
     """Both networks: size, parameters, FLOPs."""
     cfg, seg, sg, sizes, flops = c.cfg, c.seg, c.sg, c.sizes, c.flops
     return [
         "## Networks",
         "",
-        f"- **SegNet**: U-Net, levels {cfg['seg_channels']}, input {cfg['seg_width_px']}x"
+        f"- **SegNet**: {_seg_architecture(cfg)}, input {cfg['seg_width_px']}x"
         f"{cfg['seg_height_px']} (RGB, depth / 4 m, pixel coordinates), "
         f"{len(seg['class_weights'])} classes (background + node names); "
         f"**{seg['parameters']:,} parameters**, {sizes['segnet.pt'] / 1e6:.2f} MB; "

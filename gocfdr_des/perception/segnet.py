@@ -28,7 +28,16 @@ from torch.nn import functional as F
 
 from gocfdr_des.perception.types import InstanceMasks
 
-__all__ = ["SegNet", "SegNetConfig", "UNet", "frame_tensor", "init_weights"]
+__all__ = [
+    "SEG_ARCHS",
+    "SegNet",
+    "SegNetConfig",
+    "UNet",
+    "build_segmentation_net",
+    "frame_tensor",
+    "init_weights",
+    "masks_from_logits",
+]
 
 
 @dataclass(frozen=True)
@@ -41,6 +50,9 @@ class SegNetConfig:
             ``human``), for the per-kind IoU.
         width_px, height_px: The net's input resolution (frames are area-downsampled to it).
         channels: Feature channels per U-Net level (each level halves the resolution).
+        arch: ``unet`` (:class:`UNet`, the levels ``channels``) or ``yolo11n``
+            (:class:`~gocfdr_des.perception.yolo_segnet.YoloSegNet`, YOLO11n-seg's cost;
+            ``channels`` unused, the resolution a multiple of 32).
         depth_scale_m: Depth is divided by this (metres) before it enters the net.
         min_pixels: An instance needs at least this many pixels at the frame's resolution.
     """
@@ -52,19 +64,23 @@ class SegNetConfig:
     channels: tuple[int, ...] = (12, 24, 48, 64)
     depth_scale_m: float = 4.0
     min_pixels: int = 20
+    arch: str = "unet"
 
     def __post_init__(self) -> None:
+        if self.arch not in SEG_ARCHS:
+            raise ValueError(f"SegNetConfig.arch {self.arch!r} must be one of {SEG_ARCHS}")
         if len(self.kinds) != len(self.classes):
             raise ValueError(
                 f"SegNetConfig.kinds has {len(self.kinds)} entries, classes {len(self.classes)}"
             )
         if len(set(self.classes)) != len(self.classes):
             raise ValueError("SegNetConfig.classes must be unique node names")
-        stride = 2 ** (len(self.channels) - 1)
+        stride = 2 ** (len(self.channels) - 1) if self.arch == "unet" else YOLO_STRIDE
         if self.width_px % stride or self.height_px % stride:
+            rule = "2 ** (levels - 1), levels = len(channels)" if self.arch == "unet" else "yolo11n"
             raise ValueError(
                 f"SegNetConfig resolution {self.width_px}x{self.height_px} must be divisible "
-                f"by {stride} (2 ** (levels - 1), levels = len(channels))"
+                f"by {stride} ({rule})"
             )
 
     @property
@@ -86,6 +102,18 @@ class SegNetConfig:
 
 IN_CHANNELS = 6
 """RGB, normalised depth and the two pixel-coordinate channels."""
+SEG_ARCHS = ("unet", "yolo11n")
+"""The segmentation architectures (``SegNetConfig.arch``)."""
+YOLO_STRIDE = 32
+
+
+def build_segmentation_net(config: SegNetConfig) -> nn.Module:
+    """The untrained network of ``config.arch``."""
+    if config.arch == "yolo11n":
+        from gocfdr_des.perception.yolo_segnet import YoloSegNet
+
+        return YoloSegNet(config.n_classes, IN_CHANNELS)
+    return UNet(config.n_classes, config.channels)
 
 
 def _block(c_in: int, c_out: int) -> nn.Sequential:

@@ -72,7 +72,7 @@ from gocfdr_des.perception.netdata import (
     split_ids,
     vocabulary,
 )
-from gocfdr_des.perception.segnet import SegNetConfig, UNet, init_weights
+from gocfdr_des.perception.segnet import SegNetConfig, build_segmentation_net, init_weights
 from gocfdr_des.perception.sgnet import REL_CLASSES, SGModel, SGNetConfig
 from gocfdr_des.perception.train_config import NETS, TrainConfig
 from gocfdr_des.perception.weights import save_weights
@@ -189,6 +189,7 @@ def train(
             width_px=config.seg_width_px,
             height_px=config.seg_height_px,
             channels=config.seg_channels,
+            arch=config.seg_arch,
         )
         summary["nets"]["seg"] = _train_seg(seg_cfg, session)
     if "sg" in nets:
@@ -225,7 +226,7 @@ def _train_seg(cfg: SegNetConfig, session: _Session) -> dict[str, Any]:
     prep_s = time.perf_counter() - prep_start
     counts = np.bincount(data.labels.numpy().ravel(), minlength=cfg.n_classes)
     weights = class_weights(counts, config.max_class_weight)
-    net = UNet(cfg.n_classes, cfg.channels)
+    net = build_segmentation_net(cfg)
     init_weights(net, torch_generator(config.seed, "perception", "train", "seg", "init"))
     net.to(session.device)
     optimizer = torch.optim.AdamW(

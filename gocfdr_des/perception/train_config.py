@@ -25,6 +25,7 @@ class TrainConfig:
     seg_width_px: int = 160
     seg_height_px: int = 120
     seg_channels: tuple[int, ...] = (12, 24, 48, 64)
+    seg_arch: str = "unet"
     sg_points: int = 128
     sg_hidden: int = 64
     point_loss_weight: float = 0.5

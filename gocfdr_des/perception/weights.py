@@ -16,7 +16,7 @@ from typing import Any
 import torch
 
 from gocfdr_des.errors import ScenarioError
-from gocfdr_des.perception.segnet import SegNet, SegNetConfig, UNet
+from gocfdr_des.perception.segnet import SegNet, SegNetConfig, build_segmentation_net
 from gocfdr_des.perception.sgnet import SceneGraphNet, SGModel, SGNetConfig
 from gocfdr_des.safe_read import (
     MAX_DOCUMENT_BYTES,
@@ -93,7 +93,7 @@ def load_segnet(path: Path | None = None, device: str = "cpu") -> SegNet:
     """The :class:`SegNet` of ``path`` (default: the committed ``segnet.pt``)."""
     payload = read_weights(path or DEFAULT_WEIGHTS_DIR / "segnet.pt", "segnet")
     config = SegNetConfig.from_dict(payload["config"])
-    net = UNet(config.n_classes, config.channels)
+    net = build_segmentation_net(config)
     net.load_state_dict(payload["state_dict"])
     return SegNet(net, config, device)
 
