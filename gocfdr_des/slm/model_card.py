@@ -273,8 +273,8 @@ def _in_loop_section(run: Path) -> list[str]:
         "",
         "GoC's task-level recovery ran this adapter's own commands (greedy, constrained, on "
         f"{engines}) in every episode of `scenarios/paper/cosim_task_level_slm.yaml`, each "
-        "fault re-opened up to three attempts; an answer the twin's check rejected ran as it "
-        "was (no teacher). The same replications ran with the teacher; McNemar p is the "
+        "fault re-opened up to three attempts; an answer the twin's check rejected executed "
+        "nothing (no teacher). The same replications ran with the teacher; McNemar p is the "
         "exact test of the discordant pairs. The edge time charged per call is the "
         f"inference cost model of {', '.join(charged)} (`fdr.goc.task_model`) on the "
         "scenario's edge hardware, not this model's.",

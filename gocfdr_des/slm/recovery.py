@@ -9,8 +9,8 @@ into motions that run in physics. An answer the twin's check rejects is asked ag
 ``retries`` times (greedy decoding gives the same answer, so a retry only helps a sampled or
 constrained commander), and then handed to the teacher (the symbolic replanner, standing in
 for the API teacher; the plan's ``fdr.goc.teacher`` call is charged when it names one) or,
-without one, the answer itself is executed and fails (the fault stays visible and
-re-opens). Motion-level faults keep the waypoint replanner. The edge time charged for every
+without one, nothing is executed (the fault stays visible and re-opens, its next attempt
+asked again). Motion-level faults keep the waypoint replanner. The edge time charged for every
 round stays the inference cost model of the scenario's hardware
 (:mod:`gocfdr_des.sim.recovery`); the generation time measured on this machine is recorded
 beside it in :attr:`ModelRecovery.log`.

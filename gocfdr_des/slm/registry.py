@@ -155,7 +155,8 @@ def check_in_loop(name: str) -> None:
 def model_strategy(spec: ScenarioSpec, fault: str):
     """The episode strategy factory of a point whose task-level recovery runs a fine-tuned
     SLM (:func:`in_loop_model`; None otherwise). A rejected answer goes to the teacher only
-    when ``fdr.goc.teacher`` names one (its call is charged); otherwise the answer runs."""
+    when ``fdr.goc.teacher`` names one (its call is charged); otherwise nothing is executed
+    and the fault re-opens."""
     name = in_loop_model(spec)
     if name is None:
         return None

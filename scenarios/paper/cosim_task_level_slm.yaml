@@ -1,8 +1,8 @@
 # GoC's task-level recovery from the recovery SLM's own commands (paper Sec. IV-D/IV-E): the
 # LoRA adapter of models/slm (SmolLM2-135M-Instruct, distilled from the symbolic teacher)
 # answers GoC's prompt on the 3D-SG at each stop, and its command runs in physics; an
-# answer the twin's check rejects is executed as it is and fails (no teacher: none is named
-# in fdr.goc.teacher). Each point is paired with the teacher's row on the same episodes
+# answer the twin's check rejects executes nothing, so the fault re-opens (no teacher:
+# fdr.goc.teacher names none). Each point is paired with the teacher's row on the same episodes
 # (cosim.recovery_model: null, the symbolic replanner on the physics state), the reference.
 #
 # The edge time of every call is the inference cost model of fdr.goc.task_model, the paper's

@@ -311,7 +311,8 @@ def _paired_sections(episodes: pd.DataFrame) -> list:
         "and under the teacher (the symbolic replanner on the physics state), so their "
         "outcomes are paired. McNemar p: the exact two-sided test of the discordant pairs "
         "(`results/paired.py`). An invalid answer (one the twin's check rejects) "
-        "runs as it is, unless `fdr.goc.teacher` names a teacher to take over.\n",
+        "executes nothing, so the fault stays and re-opens, unless `fdr.goc.teacher` names "
+        "a teacher to take over.\n",
         paired_markdown(table),
     ]
 
