@@ -160,10 +160,24 @@ def _draw_des(ax: Any, breakdown: pd.DataFrame, summary: pd.DataFrame | None) ->
 
 def _draw_thresholds(ax: Any, thresholds: dict, lo: float, hi: float) -> None:
     """B1 and B2 as vertical lines, each labelled beside it: B1 to the left of its line, B2
-    to the right, so that close thresholds never hide each other's label."""
+    to the right, so that close thresholds never hide each other's label. A threshold
+    beyond the swept band has no line; its label sits at that edge of the axes."""
     for name, style, side in (("B1_hz", "--", -1), ("B2_hz", ":", 1)):
         value = thresholds.get(name)
-        if value is not None and math.isfinite(value) and lo <= value <= hi:
+        if value is not None and math.isfinite(value) and not lo <= value <= hi:
+            beyond = value > hi
+            ax.text(
+                0.98 if beyond else 0.02,
+                0.97 if name == "B1_hz" else 0.90,
+                f"{name[:2]} = {value / 1e6:.3g} MHz",
+                transform=ax.transAxes,
+                ha="right" if beyond else "left",
+                va="top",
+                fontsize=8,
+                bbox={"boxstyle": "square,pad=0.15", "fc": "white", "ec": "none", "alpha": 0.85},
+                gid=f"threshold-label-{name[:2]}",
+            )
+        elif value is not None and math.isfinite(value):
             ax.axvline(value / 1e6, color="k", ls=style, lw=1.1)
             # beside the line, never on it: a few points to its side, on a white ground so
             # that the curves and the grid do not cross the text
