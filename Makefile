@@ -14,7 +14,7 @@ LOCKED = $(BIN)/python -m pip install --quiet --no-compile --require-hashes --no
 EDITABLE = $(BIN)/python -m pip install --quiet --no-deps --no-build-isolation -e .
 # scenarios with the recovery SLM in the loop: minutes of model inference, so make reports
 # leaves them out (make slm-loop runs them; their committed runs are skipped by the diff)
-MODEL_SCENARIOS := scenarios/paper/cosim_task_level_slm.yaml
+MODEL_SCENARIOS := $(shell grep -l recovery_model scenarios/paper/*.yaml)
 MODEL_RUNS := $(foreach s,$(MODEL_SCENARIOS),paper/$(basename $(notdir $(s))))
 PAPER_SCENARIOS := $(filter-out $(MODEL_SCENARIOS),$(wildcard scenarios/paper/*.yaml))
 EXAMPLE_SCENARIOS := $(wildcard scenarios/examples/*.yaml)

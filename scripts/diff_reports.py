@@ -20,11 +20,12 @@ def main(argv: list[str]) -> int:
         print(__doc__.splitlines()[2])
         return 2
     before, after = Path(argv[0]), Path(argv[1])
-    # the runs with the recovery SLM in the loop (*_slm) are left out by regen_reports.sh
+    # the runs with the recovery SLM in the loop are left out by regen_reports.sh
     model_runs = tuple(
         p.parent.relative_to(before).as_posix()
-        for p in before.glob("*/*_slm/manifest.json")
-        if not (after / p.parent.relative_to(before)).is_dir()
+        for p in before.glob("*/*/scenario.resolved.json")
+        if "recovery_model" in p.read_text()
+        and not (after / p.parent.relative_to(before)).is_dir()
     )
     result = compare_trees(before, after, exact=True, skip=model_runs)
     print("\n".join(result.lines()))

@@ -12,10 +12,11 @@ py=${PYTHON:-.venv/bin/python}
 export MPLBACKEND=Agg MUJOCO_GL=${MUJOCO_GL:-egl}
 mkdir -p "$out"
 # the same batch as make reports (cheapest first), into OUT/<group>/<name>/
-# (not the scenarios with the recovery SLM in the loop, *_slm.yaml: make slm-loop)
+# (not the scenarios with the recovery SLM in the loop, those naming cosim.recovery_model:
+# make slm-loop)
 scenarios=()
 for f in scenarios/paper/*.yaml scenarios/examples/*.yaml; do
-  [[ $f == *_slm.yaml ]] || scenarios+=("$f")
+  grep -q recovery_model "$f" || scenarios+=("$f")
 done
 PYTHONPATH="$PWD${PYTHONPATH:+:$PYTHONPATH}" "$py" -m gocfdr_des batch \
   "${scenarios[@]}" --out-root "$out" --force

@@ -1,125 +1,18 @@
 """Every shipped scenario validates, runs, and reproduces its committed report: a run capped
-to its first replications gives the committed rows of those replications (the committed
-reports ran every replication, on the process pool; these runs use other counts and
-executors, so the same seed must give the same rows whatever the count or executor).
-
-How closely, is the reproducibility contract (docs/reproducibility.md): on the machine and
-lock that made the committed reports (same environment fingerprint) the rows are equal to
-the bit; elsewhere the discrete-event kinds agree within a relative 1e-9 on every number,
-and the co-simulation's episodes, whose contact physics is chaotic, agree as populations
-(per point, no Fisher exact test on the success, detection and collision counts tells
-them apart at a family-wise 1 %, Holm)."""
+to its first replications gives the committed rows of those replications (how closely:
+``tests/committed_reports.py``, the reproducibility contract)."""
 
 from __future__ import annotations
 
-import json
-
-import pandas as pd
 import pytest
+from committed_reports import MODEL_IN_LOOP, check_reproduces
 
-from gocfdr_des import load_scenario, run
-from gocfdr_des.results.compare import ALPHA, REL_TOL
-from gocfdr_des.results.compare_episodes import compare_episodes
-from gocfdr_des.results.environment import environment, fingerprint
-
-from helpers import REPO, shipped_scenarios
-
-#: the per-replication table of each study kind (file, and how to read it)
-PER_REPLICATION = {
-    "latency": "samples.parquet",
-    "fdr": "fdr_samples.parquet",
-    "cosim": "cosim_episodes.csv",
-}
-
-
-def _kind(scenario) -> str:
-    if scenario.spec.sensitivity is not None:
-        return "sensitivity"
-    if scenario.spec.fdr is None:
-        return "latency"
-    return "cosim" if scenario.spec.cosim is not None else "fdr"
-
-
-#: run settings, not results (this test turns rendering off where the committed run had it on)
-RUN_SETTINGS = ["rendered"]
-
-
-def _read(path) -> pd.DataFrame:
-    table = pd.read_parquet(path) if path.suffix == ".parquet" else pd.read_csv(path)
-    return table.drop(columns=RUN_SETTINGS, errors="ignore")
-
-
-def _first_replications(table: pd.DataFrame, count: int) -> pd.DataFrame:
-    part = table[table["replication"] < count]
-    return part.sort_values(list(part.columns[: min(8, len(part.columns))]), kind="stable")
-
-
-def _made_here(committed) -> bool:
-    """Whether the committed run was made in this environment (same fingerprint)."""
-    recorded = json.loads((committed / "manifest.json").read_text()).get("environment")
-    return bool(recorded) and fingerprint(recorded) == fingerprint(environment())
-
-
-def _assert_reproduced(kind: str, fresh: pd.DataFrame, expected: pd.DataFrame, exact: bool):
-    fresh, expected = fresh.reset_index(drop=True), expected.reset_index(drop=True)
-    # a difference here means a changed model or a stale committed report (make reports)
-    if exact:
-        pd.testing.assert_frame_equal(fresh, expected, check_exact=True)
-    elif kind == "cosim":
-        result = compare_episodes(expected, fresh, alpha=ALPHA)
-        assert result.reproduced, result.lines()
-    else:
-        pd.testing.assert_frame_equal(fresh, expected, check_exact=False, rtol=REL_TOL, atol=0)
+from helpers import shipped_scenarios
 
 
 @pytest.mark.repro
-@pytest.mark.parametrize("path", shipped_scenarios(), ids=lambda p: p.stem)
+@pytest.mark.parametrize(
+    "path", sorted(set(shipped_scenarios()) - MODEL_IN_LOOP), ids=lambda p: p.stem
+)
 def test_shipped_scenario_reproduces_its_committed_report(path, tmp_path) -> None:
-    scenario = load_scenario(path)
-    kind = _kind(scenario)
-    if kind == "sensitivity":
-        _check_sensitivity(scenario, path)
-        return
-    limit = 1 if kind == "cosim" else 4  # MuJoCo episodes cost seconds each
-    cap = [] if scenario.spec.replications.count <= limit else [f"replications.count={limit}"]
-    if kind == "cosim" and scenario.name != "cosim_task_level":
-        cap.append("cosim.render.episodes=0")  # one scenario's media are enough to check
-    elif kind == "cosim":  # rendered on the CPU: small frames, one a second, are enough
-        cap += ["cosim.render.width=128", "cosim.render.height=96", "cosim.render.gif_fps=1"]
-    # the committed reports ran on the process pool: one co-simulation scenario runs serial
-    # (executor invariance of the cosim kind), the other on 2 workers like the others (half
-    # the wall time of its 9 MuJoCo points on 2 cores)
-    serial = kind == "cosim" and scenario.name == "cosim_task_level"
-    executor = {"executor": "serial"} if serial else {"workers": 2}
-    out = tmp_path / "run"
-    run(load_scenario(path, cap), out, progress=False, **executor)
-    assert (out / "report.md").is_file()
-    if kind == "cosim" and "cosim.render.episodes=0" not in cap:  # rendered headless
-        assert list((out / "media").glob("*.gif"))
-        assert list((out / "media").glob("*_fault.png"))
-    committed = REPO / "reports" / path.parent.name / path.stem
-    if not committed.is_dir():
-        assert path.parent.name == "bench", f"{path} has no committed report: make reports"
-        return
-    name = PER_REPLICATION[kind]
-    fresh = _first_replications(_read(out / name), limit)
-    expected = _first_replications(_read(committed / name), limit)
-    assert len(fresh) > 0
-    _assert_reproduced(kind, fresh, expected, exact=_made_here(committed))
-
-
-def _check_sensitivity(scenario, path) -> None:
-    """A sensitivity analysis costs minutes in full: re-evaluate its nominal and first two
-    tornado evaluations and compare them with the committed evaluations table."""
-    from gocfdr_des.studies.sensitivity.kind import tasks
-    from gocfdr_des.studies.sensitivity.outputs import evaluate
-
-    found = tasks(scenario, None)
-    assert found[0].payload.phase == "nominal" and found[1].payload.phase == "tornado"
-    fresh = pd.concat([evaluate(t.payload) for t in found[:3]], ignore_index=True)
-    committed = REPO / "reports" / path.parent.name / path.stem / "sensitivity_evaluations.csv"
-    assert committed.is_file(), f"{path} has no committed report: make reports"
-    expected = pd.read_csv(committed).set_index("evaluation")
-    for _, row in fresh.iterrows():
-        value = expected.loc[row["evaluation"], row["output"]]
-        assert row["value"] == pytest.approx(value, rel=1e-9, nan_ok=True), row.to_dict()
+    check_reproduces(path, tmp_path)
