@@ -13,10 +13,12 @@ constrained to the command's JSON Schema (:mod:`.decoding`).
 
 from __future__ import annotations
 
+import copy
 import importlib.util
 import os
 import time
 from dataclasses import dataclass
+from functools import cache
 from pathlib import Path
 from typing import Any
 
@@ -73,28 +75,44 @@ def require_gguf(path: Path | None) -> Path:
 
 
 def load_tokenizer(path: Path | None = None):
-    """The SmolLM2 tokenizer from the GGUF file."""
+    """The SmolLM2 tokenizer from the GGUF file (a copy of the one this process read)."""
+    return copy.deepcopy(_gguf_tokenizer(str(require_gguf(path))))
+
+
+def load_base(path: Path | None = None, device: str = "cpu"):
+    """SmolLM2-135M-Instruct dequantized to float32 (model, tokenizer): a copy of the model
+    this process dequantized, so a caller may adapt or train it."""
+    path = require_gguf(path)
+    model = copy.deepcopy(_gguf_model(str(path)))
+    return model.to(device), load_tokenizer(path)
+
+
+@cache
+def _gguf_tokenizer(path: str):
+    """transformers parses the GGUF's metadata for each load (seconds for its vocabulary),
+    so a process reads the tokenizer once."""
     offline()
     from transformers import AutoTokenizer
 
-    path = require_gguf(path)
-    tok = AutoTokenizer.from_pretrained(str(path.parent), gguf_file=path.name)
+    file = Path(path)
+    tok = AutoTokenizer.from_pretrained(str(file.parent), gguf_file=file.name)
     if tok.pad_token is None:
         tok.pad_token = tok.eos_token
     return tok
 
 
-def load_base(path: Path | None = None, device: str = "cpu"):
-    """SmolLM2-135M-Instruct dequantized to float32 (model, tokenizer)."""
+@cache
+def _gguf_model(path: str):
+    """The base model dequantized once per process (about 20 s of GGUF parsing and
+    dequantization in transformers); callers get copies."""
     offline()
     import torch
     from transformers import AutoModelForCausalLM
 
-    path = require_gguf(path)
-    model = AutoModelForCausalLM.from_pretrained(
-        str(path.parent), gguf_file=path.name, dtype=torch.float32
+    file = Path(path)
+    return AutoModelForCausalLM.from_pretrained(
+        str(file.parent), gguf_file=file.name, dtype=torch.float32
     )
-    return model.to(device), load_tokenizer(path)
 
 
 def check_adapter(adapter: Path) -> None:
