@@ -73,3 +73,22 @@ def described(value: object) -> str:
     if isinstance(value, list | tuple):
         return f"a list of {len(value)} item(s)"
     return f"a {type(value).__name__}"
+
+
+class Terminated(KeyboardInterrupt):
+    """SIGTERM, handled like Ctrl-C (SIGINT): workers stopped, finished points kept."""
+
+
+_TERMINATION = {"requested": False}
+
+
+def note_termination(requested: bool = True) -> None:
+    """Record that SIGTERM arrived (the CLI's handler calls it before raising; a new
+    command clears it)."""
+    _TERMINATION["requested"] = requested
+
+
+def termination_requested() -> bool:
+    """Whether SIGTERM arrived: a library that caught the handler's exception (a bare
+    ``except`` during an import) cannot hide it from the checks that read this."""
+    return _TERMINATION["requested"]

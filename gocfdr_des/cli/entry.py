@@ -18,7 +18,7 @@ from gocfdr_des.cli.failure import (
     report_failure,
 )
 from gocfdr_des.cli.parser import build_parser
-from gocfdr_des.errors import ScenarioError
+from gocfdr_des.errors import ScenarioError, note_termination, termination_requested
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -26,11 +26,14 @@ def main(argv: Sequence[str] | None = None) -> int:
     file, an unwritable output, a closed pipe), 1 with one line on an internal error (its
     traceback only with ``--debug`` or ``GOCFDR_DEBUG=1``)."""
     previous = None
+    note_termination(False)  # a new command: no SIGTERM yet
     with contextlib.suppress(ValueError):  # only the main thread may set handlers
         previous = signal.signal(signal.SIGTERM, on_sigterm)  # before the imports of parsing
     args = argparse.Namespace(command="", debug=False)
     try:
         args = build_parser().parse_args(argv)
+        if termination_requested():  # a SIGTERM during the imports of parsing
+            raise Terminated
         status = args.func(args)
         sys.stdout.flush()  # a closed pipe shows here, not at the interpreter's exit
         return status

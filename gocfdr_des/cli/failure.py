@@ -8,14 +8,18 @@ import errno
 import os
 import sys
 
-from gocfdr_des.errors import EXIT_BAD_INPUT, EXIT_INTERNAL, RunInterrupted, ScenarioError
-
-
-class Terminated(KeyboardInterrupt):
-    """SIGTERM, handled like Ctrl-C (SIGINT): workers stopped, finished points kept."""
+from gocfdr_des.errors import (
+    EXIT_BAD_INPUT,
+    EXIT_INTERNAL,
+    RunInterrupted,
+    ScenarioError,
+    Terminated,
+    note_termination,
+)
 
 
 def on_sigterm(signum: int, frame: object) -> None:
+    note_termination()  # kept, in case a library swallows the exception raised here
     raise Terminated
 
 

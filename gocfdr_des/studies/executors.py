@@ -23,7 +23,7 @@ from typing import TYPE_CHECKING, Any
 
 import pandas as pd
 
-from gocfdr_des.errors import ScenarioError, excerpt
+from gocfdr_des.errors import ScenarioError, Terminated, excerpt, termination_requested
 from gocfdr_des.progress import progress_bar
 from gocfdr_des.results.point_store import BadPointFile, PointStore, validate_key
 
@@ -366,6 +366,8 @@ def run_tasks(
             except BadPointFile as exc:
                 print(f"gocfdr: warning: {exc}; recomputing this point", file=sys.stderr)
         pending.append((position, task))
+    if termination_requested():  # a SIGTERM a library swallowed while the run set up
+        raise Terminated
 
     bar = progress_bar(
         total=len(task_list),
