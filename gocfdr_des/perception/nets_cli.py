@@ -202,20 +202,7 @@ def add_nets_parsers(sub) -> None:
         default="both",
         help="which network to train: segmentation, scene graph, or both",
     )
-    t.add_argument(
-        "--seg-arch",
-        choices=("unet", "yolo11n"),
-        default="unet",
-        help="segmentation network: the small U-Net, or yolo11n: YOLO11n-seg's backbone, "
-        "neck and a semantic head of its cost (perception/yolo_segnet.py)",
-    )
-    t.add_argument(
-        "--seg-input",
-        default=None,
-        metavar="WxH",
-        help="the segmentation net's input size (default 160x120 for unet, 320x224 for "
-        "yolo11n; frames are area-resampled to it)",
-    )
+    _add_architecture_arguments(t)
     t.add_argument("--epochs", type=int, default=12, help="segmentation epochs")
     t.add_argument("--sg-epochs", type=int, default=60, help="scene-graph epochs")
     t.add_argument("--batch", type=int, default=4, help="frames per step (both nets)")
@@ -265,7 +252,28 @@ def add_nets_parsers(sub) -> None:
     p.add_argument("--threads", type=int, default=None, help="torch CPU threads")
     add_force_argument(p)
     p.set_defaults(func=NETS_COMMANDS["publish"])
+    _add_export_parser(sub)
 
+
+def _add_architecture_arguments(t) -> None:
+    """``train``'s choice of segmentation network and its input size."""
+    t.add_argument(
+        "--seg-arch",
+        choices=("unet", "yolo11n"),
+        default="unet",
+        help="segmentation network: the small U-Net, or yolo11n: YOLO11n-seg's backbone, "
+        "neck and a semantic head of its cost (perception/yolo_segnet.py)",
+    )
+    t.add_argument(
+        "--seg-input",
+        default=None,
+        metavar="WxH",
+        help="the segmentation net's input size (default 160x120 for unet, 320x224 for "
+        "yolo11n; frames are area-resampled to it)",
+    )
+
+
+def _add_export_parser(sub) -> None:
     x = sub.add_parser(
         "export-onnx",
         help="write the SegNet as an ONNX file of the contract gocfdr profile "

@@ -174,13 +174,15 @@ class SegmentHead(nn.Module):
         return (*outs, coefs, self.proto(feats[0]))
 
 
-class Yolo11SegCost(nn.Module):
-    """Backbone, FPN/PAN neck and segmentation head of YOLO11n-seg's layer recipe (module
-    doc); input (B, 3, H, W) with H, W multiples of 32."""
+class Yolo11Trunk(nn.Module):
+    """YOLO11n-seg's backbone and FPN/PAN neck (module doc): (B, in_channels, H, W), H and
+    W multiples of 32, to the three pyramid levels at strides 8, 16 and 32."""
 
-    def __init__(self) -> None:
+    def __init__(self, in_channels: int = 3) -> None:
         super().__init__()
-        self.stem = nn.Sequential(Conv(3, 16, 3, 2), Conv(16, 32, 3, 2), C3k2(32, 64, False, 0.25))
+        self.stem = nn.Sequential(
+            Conv(in_channels, 16, 3, 2), Conv(16, 32, 3, 2), C3k2(32, 64, False, 0.25)
+        )
         self.p3 = nn.Sequential(Conv(64, 64, 3, 2), C3k2(64, 128, False, 0.25))
         self.p4 = nn.Sequential(Conv(128, 128, 3, 2), C3k2(128, 128, True))
         self.p5 = nn.Sequential(Conv(128, 256, 3, 2), C3k2(256, 256, True), SPPF(256, 256),
@@ -192,9 +194,8 @@ class Yolo11SegCost(nn.Module):
         self.out4 = C3k2(192, 128, False)
         self.down4 = Conv(128, 128, 3, 2)
         self.out5 = C3k2(384, 256, True)
-        self.head = SegmentHead((64, 128, 256))
 
-    def forward(self, x: torch.Tensor) -> tuple[torch.Tensor, ...]:
+    def forward(self, x: torch.Tensor) -> list[torch.Tensor]:
         c3 = self.p3(self.stem(x))
         c4 = self.p4(c3)
         c5 = self.p5(c4)
@@ -202,7 +203,20 @@ class Yolo11SegCost(nn.Module):
         o3 = self.top3(torch.cat([self.up(t4), c3], 1))
         o4 = self.out4(torch.cat([self.down3(o3), t4], 1))
         o5 = self.out5(torch.cat([self.down4(o4), c5], 1))
-        return self.head([o3, o4, o5])
+        return [o3, o4, o5]
+
+
+class Yolo11SegCost(nn.Module):
+    """Backbone, FPN/PAN neck and segmentation head of YOLO11n-seg's layer recipe (module
+    doc); input (B, 3, H, W) with H, W multiples of 32."""
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.trunk = Yolo11Trunk()
+        self.head = SegmentHead((64, 128, 256))
+
+    def forward(self, x: torch.Tensor) -> tuple[torch.Tensor, ...]:
+        return self.head(self.trunk(x))
 
 
 def parameter_count(module: nn.Module) -> int:

@@ -21,7 +21,7 @@ import torch
 from torch import nn
 from torch.nn import functional as F
 
-from gocfdr_des.perception.yolo_cost import C2PSA, SPPF, C3k2, Conv
+from gocfdr_des.perception.yolo_cost import Conv, Yolo11Trunk
 
 __all__ = ["YoloSegNet"]
 
@@ -43,20 +43,7 @@ class YoloSegNet(nn.Module):
 
     def __init__(self, n_classes: int, in_channels: int = 6) -> None:
         super().__init__()
-        self.stem = nn.Sequential(
-            Conv(in_channels, 16, 3, 2), Conv(16, 32, 3, 2), C3k2(32, 64, False, 0.25)
-        )
-        self.p3 = nn.Sequential(Conv(64, 64, 3, 2), C3k2(64, 128, False, 0.25))
-        self.p4 = nn.Sequential(Conv(128, 128, 3, 2), C3k2(128, 128, True))
-        self.p5 = nn.Sequential(
-            Conv(128, 256, 3, 2), C3k2(256, 256, True), SPPF(256, 256), C2PSA(256)
-        )
-        self.top4 = C3k2(384, 128, False)
-        self.top3 = C3k2(256, 64, False)
-        self.down3 = Conv(64, 64, 3, 2)
-        self.out4 = C3k2(192, 128, False)
-        self.down4 = Conv(128, 128, 3, 2)
-        self.out5 = C3k2(384, 256, True)
+        self.trunk = Yolo11Trunk(in_channels)
         self.lateral = nn.ModuleList(_lateral(c) for c in (64, 128, 256))
         c = LATERAL_CHANNELS
         self.decoder = nn.Sequential(
@@ -67,18 +54,9 @@ class YoloSegNet(nn.Module):
         )
 
     def forward(self, x: torch.Tensor) -> torch.Tensor:
-        size = x.shape[-2:]
-        c3 = self.p3(self.stem(x))
-        c4 = self.p4(c3)
-        c5 = self.p5(c4)
-        up = lambda t: F.interpolate(t, scale_factor=2.0, mode="nearest")  # noqa: E731
-        t4 = self.top4(torch.cat([up(c5), c4], 1))
-        o3 = self.top3(torch.cat([up(t4), c3], 1))
-        o4 = self.out4(torch.cat([self.down3(o3), t4], 1))
-        o5 = self.out5(torch.cat([self.down4(o4), c5], 1))
-        fused = self.lateral[0](o3)
-        for level, feature in ((1, o4), (2, o5)):
-            lateral = self.lateral[level](feature)
-            fused = fused + F.interpolate(lateral, size=fused.shape[-2:], mode="nearest")
+        levels = self.trunk(x)
+        fused = self.lateral[0](levels[0])
+        for lateral, feature in zip(self.lateral[1:], levels[1:], strict=True):
+            fused = fused + F.interpolate(lateral(feature), size=fused.shape[-2:], mode="nearest")
         logits = self.decoder(fused)
-        return F.interpolate(logits, size=size, mode="bilinear", align_corners=False)
+        return F.interpolate(logits, size=x.shape[-2:], mode="bilinear", align_corners=False)

@@ -14,8 +14,8 @@ from gocfdr_des.slm.recovery import ModelRecovery
 pytestmark = pytest.mark.slow  # three co-simulated episodes (~10 s)
 
 
-def _episode(commander=None, **options):
-    spec = point_spec("task", "workpiece_sorting")
+def _episode(commander=None, overrides: tuple[str, ...] = (), **options):
+    spec = point_spec("task", "workpiece_sorting", overrides)
     draws = episode_draws(spec, 0)
     strategy = None
     if commander is not None:
@@ -71,27 +71,9 @@ def test_without_a_teacher_invalid_text_executes_nothing():
 
 
 def test_a_named_teacher_is_charged_when_it_takes_over():
-    spec = point_spec("task", "workpiece_sorting", ("fdr.goc.teacher=gpt-4o",))
-    draws = episode_draws(spec, 0)
-
-    def strategy(episode):
-        return ModelRecovery(
-            episode,
-            episode.streams.planner,
-            episode.streams.attempt,
-            spec.fdr,
-            draws.fault_kind,
-            lambda prompt, schema: "{}",
-            retries=0,
-        )
-
-    episode = CosimEpisode(
-        EpisodeConfig.from_spec(spec),
-        framework_plan_for(spec, draws.fault_kind),
-        draws,
-        strategy=strategy,
+    episode, result = _episode(
+        lambda e, p, s: "{}", ("fdr.goc.teacher=gpt-4o",), retries=0, teacher_fallback=True
     )
-    result = episode.run()
     stages = [r for r in result.timeline.stages if r.stage == "teacher_inference"]
     assert result.success and episode.recovery.log.fallbacks == len(stages) >= 1
     assert {r.resource for r in stages} == {"gpt-4o"} and all(r.end_s > r.start_s for r in stages)
