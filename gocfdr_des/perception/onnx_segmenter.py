@@ -128,26 +128,16 @@ class OnnxSegmenter:
         self._graph: StageCount | None = None
 
     def _input(self, rgb: np.ndarray, depth_m: np.ndarray) -> np.ndarray:
-        """The frame as the contract's input: area-averaged, channels in its order."""
+        """The frame as the contract's input: the SegNet's input tensor
+        (:func:`~gocfdr_des.perception.segnet.frame_tensor`: RGB, depth, pixel coordinates
+        at the contract's size), its channel groups in the contract's order."""
         import torch
-        import torch.nn.functional as F
 
-        from gocfdr_des.perception.segnet import coord_channels
+        from gocfdr_des.perception.segnet import frame_tensor
 
-        c = self.contract
-        if rgb.ndim != 3 or rgb.shape[2] != 3 or rgb.dtype != np.uint8:
-            raise ValueError(f"rgb must be uint8 (H, W, 3), got {rgb.dtype} {rgb.shape}")
-        x = torch.cat(
-            [
-                torch.from_numpy(np.ascontiguousarray(rgb)).permute(2, 0, 1).float() / 255.0,
-                torch.from_numpy(depth_m.astype(np.float32))[None] / c.depth_scale_m,
-            ]
-        )[None]
-        size = (c.height_px, c.width_px)
-        if x.shape[-2:] != size:
-            x = F.interpolate(x, size=size, mode="area")
-        parts = {"rgb": x[:, :3], "depth": x[:, 3:4], "xy": coord_channels(*size)[None]}
-        return torch.cat([parts[name] for name in c.channels], dim=1).numpy()
+        x = frame_tensor(rgb, depth_m, self.contract)
+        parts = {"rgb": x[:, :3], "depth": x[:, 3:4], "xy": x[:, 4:6]}
+        return torch.cat([parts[name] for name in self.contract.channels], dim=1).numpy()
 
     def segment(self, rgb: np.ndarray, depth_m: np.ndarray) -> InstanceMasks:
         """Instance masks of one frame at the frame's resolution (as the SegNet's)."""

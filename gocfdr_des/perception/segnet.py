@@ -20,6 +20,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import asdict, dataclass
+from typing import Protocol
 
 import numpy as np
 import torch
@@ -168,7 +169,16 @@ def init_weights(module: nn.Module, generator: torch.Generator) -> None:
                 nn.init.zeros_(m.bias)
 
 
-def frame_tensor(rgb: np.ndarray, depth_m: np.ndarray, config: SegNetConfig) -> torch.Tensor:
+class InputSize(Protocol):
+    """What :func:`frame_tensor` reads of a net's configuration (a :class:`SegNetConfig`, or
+    an ONNX file's contract)."""
+
+    width_px: int
+    height_px: int
+    depth_scale_m: float
+
+
+def frame_tensor(rgb: np.ndarray, depth_m: np.ndarray, config: InputSize) -> torch.Tensor:
     """The (1, 6, h, w) float32 input of one frame at the net's resolution.
 
     RGB and depth are area-averaged down to ``config.width_px x config.height_px``; the
