@@ -163,7 +163,8 @@ FRAMEWORKS: dict[str, Framework] = {
         proposed=False,
         recovery_observation="text",
         twin_verified=False,
-        recovery_information="text only (names, violated relation; no geometry)",
+        recovery_information="a scene description (names, positions rounded to "
+        "cosim.text_description.position_resolution, support relations; no extents, no yaw)",
     ),
     "spatial_constraint": Framework(
         name="spatial_constraint",

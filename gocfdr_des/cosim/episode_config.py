@@ -8,10 +8,11 @@ from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
 from gocfdr_des.errors import ScenarioError
-from gocfdr_des.scenario.cosim_schema import TwinConfig
+from gocfdr_des.scenario.cosim_schema import TextDescriptionConfig, TwinConfig
 from gocfdr_des.scenario.detection_schema import SceneGraphSourceConfig
 from gocfdr_des.scenario.schema import ScenarioSpec
 from gocfdr_des.world.scene_graph import PerceptionNoise
+from gocfdr_des.world.triplets import RELATIONS
 
 if TYPE_CHECKING:
     from gocfdr_des.scenario.perception_schema import RgbdCameraConfig
@@ -37,6 +38,9 @@ class EpisodeConfig:
     max_wait_s: float = 15.0
     twin: TwinConfig = field(default_factory=TwinConfig)  # the twin's geometry (boxes unless set)
     camera: RgbdCameraConfig | None = None  # the rgbd camera of the contours twin
+    false_alarms: str = "act"  # cosim.false_alarms: act on them, or count them only
+    # the textual baseline's scene description (cosim.text_description)
+    text_description: TextDescriptionConfig = field(default_factory=TextDescriptionConfig)
     # cosim.perception_noise.from_accuracy: the measured noise per fault state (None: the
     # fault-free frames', a fault type: its frames') for the frameworks that run the net
     measured_noise: dict[str | None, PerceptionNoise] | None = None
@@ -55,7 +59,10 @@ class EpisodeConfig:
         noise = cosim.perception_noise
         perception = None
         if noise.false_positive or noise.false_negative:
-            perception = PerceptionNoise(noise.false_positive, noise.false_negative)
+            perception = PerceptionNoise(  # one rate for every relation
+                dict.fromkeys(RELATIONS, noise.false_positive),
+                dict.fromkeys(RELATIONS, noise.false_negative),
+            )
         measured = None
         if noise.from_accuracy is not None:
             measured = _measured_noise(spec)
@@ -78,6 +85,8 @@ class EpisodeConfig:
             scene_graph_source=_scene_graph_source(spec),
             twin=cosim.twin,
             camera=cosim.camera,
+            text_description=cosim.text_description,
+            false_alarms=cosim.false_alarms,
         )
 
 

@@ -50,3 +50,5 @@ class CosimResult:
     false_alarms: int
     frames_captured: int
     frames_processed: int
+    false_alarms_acted: int = 0  # those that stopped the robot (cosim.false_alarms: act)
+    false_alarm_halt_s: float = 0.0  # the robot standing for them, summed

@@ -23,6 +23,7 @@ import numpy as np
 import simpy
 
 from gocfdr_des.cosim.contour_twin import ContourSource, TwinComparison
+from gocfdr_des.cosim.frame_description import FrameDescriber
 from gocfdr_des.cosim.planners.context import (
     Proposal,
     RecoveryContext,
@@ -66,6 +67,7 @@ class PhysicsRecovery:
         self.attempt_rng = attempt_rng  # whether an attempt's plan is usable
         self._open: _Planning | None = None
         self._contours: ContourSource | None = None
+        self._describer: FrameDescriber | None = None  # made at the first description
         self.comparison: TwinComparison | None = None  # both twins' verdicts (contours mode)
         if episode.config.twin.geometry == "contours":
             self._contours = ContourSource(
@@ -127,8 +129,31 @@ class PhysicsRecovery:
         if config.recovery_information == "representation":
             fdr = config.network.fdr
             assert fdr is not None
-            return RepresentationReplanner(self.episode.plan.framework, fdr.task_config)
+            framework = self.episode.plan.framework
+            describe = None
+            if framework_named(framework).recovery_observation == "text":
+                describe = self.describe
+            return RepresentationReplanner(framework, fdr.task_config, describe)
         return SymbolicReplanner()
+
+    def describe(self) -> str:
+        """The textual baseline's description of the current state, from a fresh frame
+        (:class:`~gocfdr_des.cosim.frame_description.FrameDescriber`)."""
+        if self._describer is None:
+            config = self.episode.config
+            self._describer = FrameDescriber(
+                self.episode.world,
+                config.text_description,
+                config.camera,
+                self.episode.streams.description_depth,
+            )
+        return self._describer.describe()
+
+    def close(self) -> None:
+        """Free the description camera's GL context (the episode has ended)."""
+        if self._describer is not None:
+            self._describer.close()
+            self._describer = None
 
     def propose(
         self, protocol: RecoveryProtocol, attempt: Attempt

@@ -43,6 +43,7 @@ import simpy
 from gocfdr_des.cosim.episode_config import EpisodeConfig
 from gocfdr_des.cosim.episode_media import EpisodeRecorder
 from gocfdr_des.cosim.episode_timeline import CosimResult, EpisodeTimeline
+from gocfdr_des.cosim.false_alarm_response import CosimFalseAlarms
 from gocfdr_des.cosim.fault_detection import Detection, detect_motion_fault, detect_task_fault
 from gocfdr_des.cosim.perceived_scene_graph import PipelineSceneGraphBuilder, cached_pipeline
 from gocfdr_des.cosim.physics_recovery import PhysicsRecovery
@@ -114,6 +115,8 @@ class EpisodeStreams:
     attempt: np.random.Generator  # whether an attempt's plan is usable
     fault_effect: np.random.Generator  # the fault's effects
     twin_depth: np.random.Generator  # the depth noise of the contours twin's frames
+    description_depth: np.random.Generator  # the depth noise of the description's frames
+    false_alarm: np.random.Generator  # the inference times of the false alarms' answers
 
     @classmethod
     def named(cls, seed: int, replication: int) -> EpisodeStreams:
@@ -130,6 +133,8 @@ class EpisodeStreams:
             attempt=named("attempt"),
             fault_effect=named("fault_effect"),
             twin_depth=named("twin_depth"),
+            description_depth=named("description_depth"),
+            false_alarm=named("false_alarm"),
         )
 
 
@@ -179,7 +184,7 @@ class CosimEpisode:
         self.landed_s: float | None = None
         self._attempt_closed_s = 0.0  # end of the latest attempt (a later one waits from it)
         self.given_up = False
-        self.false_alarms = 0
+        self.alarms = CosimFalseAlarms(self, config.false_alarms == "act", self.streams.false_alarm)
         self.constraint_calls = 0
         self.recorder: EpisodeRecorder | None = None
         if record_media:
@@ -270,6 +275,7 @@ class CosimEpisode:
             on_verdict=self._on_verdict,
             detection_probability=lambda _f: p,
             observe=self._observe,
+            on_clear_check=self.alarms.on_clear_check,
         )
 
     # -- physics side ------------------------------------------------------------------------
@@ -367,7 +373,7 @@ class CosimEpisode:
             return []
         event = self._fault_event()
         if event is None:
-            self.false_alarms += 1  # perception noise only: the physics has no fault
+            self.alarms.raise_alarm(capture_s, found.level)  # perception errors only
             return []
         if self.des_fault is not None:  # an attempt is open: show it until a check flags it
             return [self.des_fault] if self.des_fault.verdict_s is None else []
@@ -472,6 +478,7 @@ class CosimEpisode:
         env.run(until=simpy.AnyOf(env, [self.done, env.timeout(self.horizon_s)]))
         if isinstance(self.builder, PipelineSceneGraphBuilder):
             self.builder.close()  # the camera's GL context (its counts stay readable)
+        self.recovery.close()
         report = check_success(self.world, self.task)
         collided = self.timeline.collision_s is not None
         reasons = list(report.reasons) + (["robot collided with the human"] if collided else [])
@@ -480,7 +487,9 @@ class CosimEpisode:
             reasons=tuple(reasons) if self.runner.finished else (*reasons, "horizon reached"),
             sim_time_s=self.world.time_s,
             timeline=self.timeline,
-            false_alarms=self.false_alarms,
+            false_alarms=self.alarms.raised,
+            false_alarms_acted=self.alarms.acted,
+            false_alarm_halt_s=self.alarms.halt_s,
             frames_captured=self.pipeline.captured,
             frames_processed=self.pipeline.processed,
         )

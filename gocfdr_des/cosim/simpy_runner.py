@@ -7,11 +7,12 @@ from collections.abc import Sequence
 from typing import TYPE_CHECKING
 
 from gocfdr_des.cosim.planners.context import Proposal
-from gocfdr_des.world.control import Place
+from gocfdr_des.world.control import Pick, Place
 from gocfdr_des.world.runner import EpisodeHook, PlanRunner, Process, SimPyClock
 from gocfdr_des.world.task.plans import PlanStep
 from gocfdr_des.world.task.success import SETTLE_S
 from gocfdr_des.world.triplets import Triplet
+from gocfdr_des.world.twin import held_objects
 
 if TYPE_CHECKING:
     from gocfdr_des.cosim.episode_host import EpisodeHost
@@ -39,6 +40,7 @@ class CoupledRunner(PlanRunner):
         self.delivered: tuple[Triplet, ...] = ()  # expected triplets of every completed place
         self.carried: tuple[Triplet, ...] = ()  # the latest completed pick's, until released
         self._carried_obj: str | None = None
+        self.next_index = 0  # the plan loop's position: the running step, or the next one
         self.finished = False
 
     def motion_started(self) -> None:
@@ -82,6 +84,25 @@ class CoupledRunner(PlanRunner):
             return ()
         return self.carried
 
+    def resume_index(self) -> int:
+        """The plan index a resume command continues from: the step the stop interrupted,
+        restarted, or the next one when it had closed its fingers on its object (a pick:
+        restarting would open them) or had released it (a place); such a step then counts
+        as done for the checks' expected triplets. Between steps: the next one."""
+        index, motion = self.next_index, self.motion
+        if index >= len(self.plan) or self.step_index != index or motion is None:
+            return index
+        step = self.plan[index]
+        if isinstance(motion, Pick) and held_objects(self.world).get(step.robot) == step.obj:
+            self.carried, self._carried_obj = step.expected, step.obj
+            return index + 1
+        if isinstance(motion, Place) and motion.released:
+            self.delivered = tuple(dict.fromkeys((*self.delivered, *step.expected)))
+            if step.obj == self._carried_obj:
+                self.carried, self._carried_obj = (), None
+            return index + 1
+        return index
+
     def _recover(self, hooks: Sequence[EpisodeHook]) -> Process[int | None]:
         """Stopped: hold until the recovery command arrives (physics keeps running), run the
         recovery motion; returns the plan index to resume from (None: given up)."""
@@ -94,6 +115,8 @@ class CoupledRunner(PlanRunner):
             return None
         proposal, self.recovery = self.recovery, None
         self.stop_requested = False
+        if proposal.resume_only:  # a false alarm's resume command
+            return proposal.resume_step
         if episode.timeline.recovery_start_s is None:
             episode.timeline.recovery_start_s = self.world.time_s
         attempt_start_s = self.world.time_s
@@ -117,13 +140,13 @@ class CoupledRunner(PlanRunner):
         checks still run, so a fault of the last step is detected and recovered) and the
         settling hold before the success check."""
         episode = self.episode
-        index = 0
+        index = self.next_index = 0
         while True:
             while index < len(self.plan) and not self.stop_requested:
                 self.step_index = index
                 status = yield from self.execute_step(self.plan[index], hooks, episode.max_step_s)
                 if status == "done":
-                    index += 1
+                    index = self.next_index = index + 1
             if not self.stop_requested:
                 yield from self.hold(hooks, episode.monitor_s, until_stop=True)
             if not self.stop_requested:
@@ -131,7 +154,7 @@ class CoupledRunner(PlanRunner):
             resume = yield from self._recover(hooks)
             if resume is None:
                 break
-            index = resume
+            index = self.next_index = resume
         yield from self.hold(hooks, SETTLE_S)
         self.finished = True
         episode.done.succeed()

@@ -105,6 +105,22 @@ class TwinConfig(StrictModel):
     edge_points: int = Field(512, gt=0, description="edge points per object (top-k)")
 
 
+class TextDescriptionConfig(StrictModel):
+    """The textual baseline's scene description under ``recovery_information:
+    representation`` (see :mod:`gocfdr_des.cosim.frame_description`): object names,
+    horizontal positions from the rendered frame rounded to ``position_resolution``, and
+    support and grasp relations."""
+
+    position_resolution_m: LengthM = Field(
+        0.10,
+        alias="position_resolution",
+        ge=0.01,
+        le=1.0,
+        description="the description's positions rounded to this (a VLM's 'about 40 cm'; "
+        "whole centimetres at least); camera: cosim.camera, or its defaults",
+    )
+
+
 class CosimConfig(StrictModel):
     """Run each FDR point as MuJoCo episodes on the SimPy clock: the faults drawn, the
     episodes, rendering and the twin's geometry."""
@@ -145,6 +161,13 @@ class CosimConfig(StrictModel):
         "(gocfdr_des.scenario.detection_schema.SceneGraphSourceConfig)",
     )
     twin: TwinConfig = TwinConfig()
+    text_description: TextDescriptionConfig = TextDescriptionConfig()
+    false_alarms: Literal["act", "count"] = Field(
+        "act",
+        description="a check that shows a fault the physics does not have: act (the stop, "
+        "the recovery model's round and the resume, as the real system; "
+        "gocfdr_des/cosim/false_alarm_response.py) or count it only",
+    )
 
     @model_serializer(mode="wrap")
     def _omit_unset_perception(
@@ -160,6 +183,10 @@ class CosimConfig(StrictModel):
             dumped.pop("scene_graph", None)
         if self.twin == TwinConfig():
             dumped.pop("twin", None)
+        if self.text_description == TextDescriptionConfig():
+            dumped.pop("text_description", None)
+        if self.false_alarms == "act":
+            dumped.pop("false_alarms", None)
         if self.recovery_model is None:
             dumped.pop("recovery_model", None)
         return dumped

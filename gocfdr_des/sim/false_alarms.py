@@ -23,11 +23,12 @@ from dataclasses import dataclass, field
 import numpy as np
 import simpy
 
+from gocfdr_des.frameworks.serving import CallCost
 from gocfdr_des.results.records import StageRecord
 from gocfdr_des.sim.frames import Frame
 from gocfdr_des.sim.recovery import Attempt, RecoveryProtocol, send_downlink
 
-__all__ = ["FalseAlarmTally"]
+__all__ = ["FalseAlarmTally", "respond_to_false_alarm"]
 
 
 @dataclass
@@ -73,18 +74,37 @@ class FalseAlarmTally:
         """Stop, ask the recovery model, resume (see the module docstring)."""
         protocol, rng = self.protocol, self.inference_rng
         assert protocol is not None and rng is not None
-        env, start_s = protocol.env, protocol.env.now
-        stop = yield from protocol.stop(ue)
-        attempt = Attempt(ue=ue, frame=frame.index, tally=_NoRounds())
-        yield from protocol.call(protocol.plan.rounds[0], "false_alarm_inference", attempt, rng)
-        resume = yield from send_downlink(
-            protocol.downlink,
-            protocol.down_radios[ue],
-            protocol.stop_bytes,
-            stage="false_alarm_resume",
-            representation="resume_command",
-            frame=frame.index,
-            ue=ue,
-        )
-        self.halt_s[ue] += env.now - start_s
-        self.records.extend([stop, *attempt.records, resume])
+        start_s = protocol.env.now
+        records = yield from respond_to_false_alarm(protocol, ue, frame.index, rng)
+        self.halt_s[ue] += protocol.env.now - start_s
+        self.records.extend(records)
+
+
+def respond_to_false_alarm(
+    protocol: RecoveryProtocol,
+    ue: int,
+    frame_index: int,
+    rng: np.random.Generator,
+    on_stopped: Callable[[], None] | None = None,
+    first_round: CallCost | None = None,
+) -> Generator[simpy.Event, object, list[StageRecord]]:
+    """A false alarm's response: the stop command on the downlink (``on_stopped`` runs
+    when it arrives), the recovery model's first round (``first_round``, default the
+    protocol's; inference time from ``rng``), the resume command (the stop command's
+    size); returns the three stages' records."""
+    stop = yield from protocol.stop(ue)
+    if on_stopped is not None:
+        on_stopped()
+    attempt = Attempt(ue=ue, frame=frame_index, tally=_NoRounds())
+    call = protocol.plan.rounds[0] if first_round is None else first_round
+    yield from protocol.call(call, "false_alarm_inference", attempt, rng)
+    resume = yield from send_downlink(
+        protocol.downlink,
+        protocol.down_radios[ue],
+        protocol.stop_bytes,
+        stage="false_alarm_resume",
+        representation="resume_command",
+        frame=frame_index,
+        ue=ue,
+    )
+    return [stop, *attempt.records, resume]

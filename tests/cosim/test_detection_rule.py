@@ -72,4 +72,4 @@ def test_a_misplacement_is_detected_after_its_place_step_completes() -> None:
     assert detection is not None
     assert {x.relation for x in detection.evidence} <= {"inside", "standing on"}
     # the carried object's grasp held the whole way to its release: no drop was seen
-    assert episode.false_alarms == 0
+    assert episode.alarms.raised == 0

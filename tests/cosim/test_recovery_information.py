@@ -1,6 +1,7 @@
 """Baselines plan from their own information (paper Sec. III-B, V-B):
-the spatial baseline's planner sees keypoints only, the textual one its text only, GoC the
-physics state; the same symbolic logic plans on each estimate."""
+the spatial baseline's planner sees keypoints only, the textual one its scene description
+(names, rounded positions, relations), GoC the physics state; the same symbolic logic plans
+on each estimate."""
 
 from __future__ import annotations
 
@@ -118,27 +119,103 @@ def test_keypoints_carry_no_extents_and_no_yaw(task_configs) -> None:
     np.testing.assert_array_equal(turned.pos_m, estimate.objects["red_workpiece"].pos_m)
 
 
-def test_text_estimate_has_only_what_the_text_states() -> None:
-    """Two physics states with the same text (the cup landed elsewhere) give the same
-    estimate: positions are the nominal layout's (targets for delivered items)."""
-    a_world, a_ctx = misplaced_cup(cup_offset_m=(0.25, -0.05))
-    b_world, b_ctx = misplaced_cup(cup_offset_m=(-0.26, 0.02))
-    assert np.linalg.norm(a_world.body_pos_m("cup") - b_world.body_pos_m("cup")) > 0.4
-    a, b = text_estimate(a_world, a_ctx), text_estimate(b_world, b_ctx)
-    assert a.why_not == b.why_not
-    assert a.why_not["cup"] == "violated: (cup, inside, bin)"
-    assert a.why_not["milk_carton"] is None and a.why_not["banana"] is None  # delivered
-    for obj in a.objects:
-        np.testing.assert_allclose(a.objects[obj].pos_m, b.objects[obj].pos_m, atol=1e-9)
-        assert LOST_POSITION in a.objects[obj].lost
-    # the misplaced cup is believed at its target (the text says it is not, not where it is)
-    full = full_state_estimate(a_world, "grocery_packing")
-    assert np.linalg.norm(a.objects["cup"].pos_m[:2] - full.objects["cup"].pos_m[:2]) > 0.1
-    # a dropped item: somewhere below the gripper, on the table; not where it really lies
+def _described(world, resolution_m: float = 0.10, hide: tuple[str, ...] = ()) -> str:
+    """The description of ``world`` from a rendered frame (objects in ``hide``: not seen)."""
+    from gocfdr_des.cosim.frame_description import FrameDescriber
+    from gocfdr_des.scenario.cosim_schema import TextDescriptionConfig
+
+    config = TextDescriptionConfig(position_resolution=resolution_m)
+    describer = FrameDescriber(world, config, None, np.random.default_rng(0))
+    try:
+        text = describer.describe()
+    finally:
+        describer.close()
+    lines = [
+        f"{line.split(':')[0]}: not visible" if line.split(":")[0] in hide else line
+        for line in text.splitlines()
+    ]
+    return "\n".join(lines)
+
+
+def test_text_estimate_has_only_what_the_description_states() -> None:
+    """The misplaced cup: the description places it (rounded) and says it is not in the
+    bin; the two delivered items are described inside it."""
+    world, context = misplaced_cup(cup_offset_m=(0.25, -0.05))
+    text = _described(world)
+    estimate = text_estimate(world, context, text)
+    assert estimate.why_not["cup"] == "described: cup not inside bin"
+    assert estimate.why_not["milk_carton"] is None and estimate.why_not["banana"] is None
+    cup = estimate.objects["cup"]
+    truth = world.body_pos_m("cup")
+    # rounding to 10 cm moves a coordinate by at most 5 cm; the visible centroid is within
+    # 2 cm of the body's origin for the cup (seen from the cell camera's side)
+    assert np.abs(cup.pos_m[:2] - truth[:2]).max() < 0.05 + 0.02
+    assert LOST_POSITION not in cup.lost and cup.lost == (LOST_EXTENT, LOST_YAW)
+    np.testing.assert_array_equal(cup.half_b, np.full(3, DEFAULT_HALF_EXTENT_M))
+    # the same text gives the same estimate: nothing beyond the text reaches the planner
+    moved_world, _ = misplaced_cup(cup_offset_m=(0.26, -0.04))
+    again = text_estimate(moved_world, context, text)
+    np.testing.assert_array_equal(again.objects["cup"].pos_m, cup.pos_m)
+
+
+def test_a_finer_description_locates_the_dropped_item_closer() -> None:
     world, context = dropped_workpiece()
-    dropped = text_estimate(world, context)
-    assert dropped.why_not["red_workpiece"] == "violated: (red workpiece, grasped by, robot)"
-    assert dropped.why_not["green_workpiece"] == "green_workpiece is not delivered yet"
+    truth = world.body_pos_m("red_workpiece")
+    errors = {}
+    for resolution_m in (0.02, 0.20):
+        estimate = text_estimate(world, context, _described(world, resolution_m))
+        dropped = estimate.objects["red_workpiece"]
+        errors[resolution_m] = float(np.linalg.norm(dropped.pos_m[:2] - truth[:2]))
+        assert estimate.why_not["red_workpiece"].startswith("described: red workpiece not")
+        # no height is described: half a default cube above the table it stands on
+        table_z = estimate.objects["red_workpiece"].pos_m[2] - DEFAULT_HALF_EXTENT_M
+        assert table_z == pytest.approx(world.body_pos_m("red_workpiece")[2] - 0.025, abs=0.01)
+    # it lies at (-8, 12) cm: 20 cm cells put it at (0, 20) cm, 11 cm away; 2 cm cells
+    # within half a cell per axis plus the visible centroid's offset (under 1.5 cm)
+    assert errors[0.20] > 0.08
+    assert errors[0.02] < 0.01 * 2**0.5 + 0.015
+
+
+def test_an_unseen_item_stands_where_the_program_put_it() -> None:
+    world, context = misplaced_cup()
+    estimate = text_estimate(world, context, _described(world, hide=("banana",)))
+    banana = estimate.objects["banana"]
+    assert estimate.why_not["banana"] == "banana is not visible in the description"
+    assert LOST_POSITION in banana.lost
+
+
+def test_description_text_round_trips_and_rounds_as_a_description_does() -> None:
+    from gocfdr_des.cosim.planners.description import (
+        ObjectDescription,
+        description_text,
+        parse_description,
+        rounded_m,
+    )
+
+    assert rounded_m(0.15, 0.10) == 0.2 and rounded_m(-0.15, 0.10) == -0.2
+    assert rounded_m(0.04, 0.10) == 0.0 and rounded_m(0.387, 0.05) == 0.4
+    entries = [
+        ObjectDescription("red workpiece", (0.387, -0.101), (("standing on", "table"),)),
+        ObjectDescription("cup", None),
+    ]
+    text = description_text(entries, 0.05)
+    assert text == "red workpiece: at x 40 cm, y -10 cm; standing on table\ncup: not visible"
+    parsed = parse_description(text)
+    assert parsed["red workpiece"].xy_m == (0.4, -0.1)
+    assert parsed["red workpiece"].related("standing on", "table")
+    assert parsed["cup"].xy_m is None
+    with pytest.raises(ValueError, match="Not a description line"):
+        parse_description("no colon here")
+    with pytest.raises(ValueError, match="Not a described relation"):
+        parse_description("cup: at x 1 cm, y 2 cm; floating over bin")
+
+
+def test_a_textual_framework_needs_its_description(task_configs) -> None:
+    from gocfdr_des.cosim.planners.observations import framework_estimate
+
+    world, context = misplaced_cup()
+    with pytest.raises(ValueError, match="scene description"):
+        framework_estimate("textual_constraint", world, context, task_configs[context.task])
 
 
 def test_lost_orientation_gives_a_wrong_grasp_yaw(task_configs) -> None:
@@ -207,4 +284,6 @@ def test_the_option_chooses_the_task_level_planner(task_configs) -> None:
             if information == "full_state":
                 assert isinstance(planner, SymbolicReplanner)
             else:
-                assert planner == RepresentationReplanner(framework, spec.fdr.task_config)
+                describe = recovery.describe if framework == "textual_constraint" else None
+                expected = RepresentationReplanner(framework, spec.fdr.task_config, describe)
+                assert planner == expected

@@ -139,3 +139,38 @@ def test_the_timestep_contract_is_checked_with_both_values_named() -> None:
 def test_a_cosim_section_without_fdr_or_mixing_levels_is_rejected() -> None:
     with pytest.raises(ScenarioError, match="mix task- and motion-level"):
         load_scenario(TASK, ["cosim.faults=[object_drop, external_disturbance]"])
+
+
+@pytest.mark.slow
+def test_false_alarms_stop_the_robot_and_cost_their_halt() -> None:
+    """Scene-graph errors before the fault raise false alarms: counted only, or each a
+    stop, a recovery round at the edge and a resume (cosim.false_alarms)."""
+    noise = "cosim.perception_noise.false_negative=0.03"
+    rows = {
+        mode: run_episode_row(
+            _point(TASK, "goc", "workpiece_sorting", noise, f"cosim.false_alarms={mode}"), 0, {}
+        )[0]
+        for mode in ("count", "act")
+    }
+    counted, acted = rows["count"], rows["act"]
+    assert counted["false_alarms"] >= 3 and counted["false_alarms_acted"] == 0
+    assert counted["false_alarm_halt_s"] == 0.0
+    assert 1 <= acted["false_alarms_acted"] <= acted["false_alarms"]
+    # each halt holds the stop's and the resume's downlink and one 1B inference on the
+    # edge (about 0.2 s in fdr_frameworks' serving model), and no more than a few seconds
+    per_alarm_s = acted["false_alarm_halt_s"] / acted["false_alarms_acted"]
+    assert 0.05 < per_alarm_s < 3.0
+    # the fault itself is still detected and its FDR time is its own
+    assert acted["detected"] and acted["fdr_s"] > 0
+
+
+def test_a_false_alarm_asks_the_model_of_the_check_that_raised_it() -> None:
+    """A missing expected triplet during a motion-level episode is a task-level alarm: its
+    answer is the task model's round, not the motion model's."""
+    episode = _episode(_point(MOTION, "goc", "workpiece_sorting"))
+    assert episode.plan.level == "motion"
+    task_round = episode.alarms._first_round("task")
+    motion_round = episode.alarms._first_round("motion")
+    assert motion_round is episode.plan.recovery.rounds[0]
+    assert task_round.call.model == "llama-3.2-1b-instruct"
+    assert motion_round.call.model == "llama-3.2-11b-vision-instruct"

@@ -98,6 +98,8 @@ class Proposal:
         waypoints_m: The TCP waypoints (motion level; empty at task level).
         feasible: False when the planner found no recovery (``steps`` is then empty and
             ``output_text`` says why); the recovery fails.
+        resume_only: The answer to a false alarm: the plan resumes at ``resume_step`` and
+            no fault's timeline is touched.
     """
 
     steps: tuple[PlanStep, ...]
@@ -105,6 +107,7 @@ class Proposal:
     resume_step: int
     waypoints_m: tuple[np.ndarray, ...] = ()
     feasible: bool = True
+    resume_only: bool = False
 
 
 class RecoveryPlanner(Protocol):

@@ -17,9 +17,11 @@ representation carries:
   prompt writes); it loses the extents (a cube of :data:`DEFAULT_HALF_EXTENT_M` stands in),
   the yaw (:data:`DEFAULT_YAW_RAD`) and the tilt; a placement holds when its keypoint is
   near its target (:data:`KEYPOINT_PLACE_TOL_M`, :data:`KEYPOINT_HEIGHT_TOL_M`).
-- **textual_constraint** keeps the object names, the plan's progress and which relation is
-  violated (the VLM's verdict); it loses every position (the nominal layout stands in: the
-  initial spot, the target, or under the gripper for a drop), the extents and the yaw.
+- **textual_constraint** keeps what a vision-language description of the frame carries
+  (:mod:`.description`, made by :mod:`gocfdr_des.cosim.frame_description`): the object
+  names, horizontal positions rounded to ``cosim.text_description.position_resolution``
+  (10 cm unless set) and the support and grasp relations; it loses the heights (inferred
+  from the support), the extents and the yaw.
 
 The grasp state (which gripper holds what), the arms, the fixtures, the table and the
 nominal plan are known to every framework (:mod:`.estimate`). A pick planned on an estimate
@@ -34,6 +36,7 @@ import re
 import numpy as np
 
 from gocfdr_des.cosim.planners.context import RecoveryContext, tcp_pose
+from gocfdr_des.cosim.planners.description import ObjectDescription, parse_description
 from gocfdr_des.cosim.planners.estimate import (
     LOST_EXTENT,
     LOST_POSITION,
@@ -50,8 +53,8 @@ from gocfdr_des.frameworks import prompts
 from gocfdr_des.frameworks.recovery_prompts import world_task_config
 from gocfdr_des.scenario.fdr_schema import TaskConfig
 from gocfdr_des.vocabulary import framework_named
-from gocfdr_des.world.triplets import Triplet, caption_of
-from gocfdr_des.world.twin import table_top_z_m
+from gocfdr_des.world.triplets import caption_of
+from gocfdr_des.world.twin import body_box_m, table_top_z_m
 from gocfdr_des.world.world import World
 
 __all__ = [
@@ -75,6 +78,9 @@ KEYPOINT_PLACE_TOL_M = 0.04
 its nominal target..."""
 KEYPOINT_HEIGHT_TOL_M = 0.02
 """... and within this vertically."""
+
+_LOST_ALL = (LOST_POSITION, LOST_EXTENT, LOST_YAW, LOST_RELATIONS)
+"""What an object the description does not place lacks: everything."""
 
 _KEYPOINT = re.compile(r"^k\d+ (?P<caption>.+): \[(?P<x>[^,]+), (?P<y>[^,]+), (?P<z>[^\]]+)\]$")
 
@@ -129,64 +135,82 @@ def keypoint_estimate(world: World, context: RecoveryContext, task: TaskConfig) 
     return SceneEstimate("keypoints", objects, holder, human_held, why_not)
 
 
-def _evidence_objects(world: World, context: RecoveryContext) -> dict[str, Triplet]:
-    """Object -> the violated relation the text reports for it (the detection's evidence)."""
-    by_caption = {caption_of(o, world.layout): o for o in world.layout.objects}
-    named: dict[str, Triplet] = {}
-    for triplet in context.detection.evidence:
-        obj = by_caption.get(triplet.subject)
-        if obj is not None:
-            named.setdefault(obj, triplet)
-    return named
+def text_estimate(world: World, context: RecoveryContext, description: str) -> SceneEstimate:
+    """The textual baseline's scene: what its description says (:mod:`.description`).
 
-
-def text_estimate(world: World, context: RecoveryContext) -> SceneEstimate:
-    """The textual baseline's scene: what its text says, with nominal positions.
-
-    The text names the objects, says which relation is violated (the VLM's verdict: the
-    detection's evidence) and how far the plan got; it gives no coordinates, sizes or
-    orientations. So every object is where the program last put it: a delivered one at its
-    nominal target (the placement's yaw), one not yet picked at its spot in the scene's
-    nominal layout (before the initial jitter), one that left the gripper during transport
-    below the gripper's position at the stop, on the table; an object whose placement is
-    reported violated is believed at its target but not in place. Placements hold as the
-    plan's progress and the verdict say.
+    Each visible object is at its described (rounded) horizontal position; its height is
+    inferred from its described support: at the placement's nominal height when it is
+    where its placement puts it, else half a default cube above what it stands on or sits
+    in (the table's or a fixture's top or floor, a described object's estimate). A
+    placement holds when the description states its relation. An object the description
+    does not place is where the program last put it: at its target once its place step
+    has run, else at its nominal spot. Extents and yaw are never described.
     """
     layout = world.layout
-    jobs = task_jobs(world, context.task, context.plan)
-    named = _evidence_objects(world, context)
+    described = parse_description(description)
+    by_obj = {o: described.get(caption_of(o, layout)) for o in layout.objects}
     holder, human_held = grasp_state(world)
-    step = context.interrupted_step
-    pick_step = {
-        s.obj: i for i, s in enumerate(context.plan) if s.action == "pick" and s.obj is not None
-    }
-    table_z = table_top_z_m(world)
+    heights = _SupportHeights(world, by_obj)
     objects: dict[str, ObjectEstimate] = {}
     why_not: dict[str, str | None] = {}
-    lost_all = (LOST_POSITION, LOST_EXTENT, LOST_YAW, LOST_RELATIONS)
-    for job in jobs:
-        obj = job.obj
-        evidence = named.get(obj)
-        violated = None if evidence is None else f"violated: {evidence.text()}"
-        dropped = evidence is not None and evidence.relation == "grasped by"
+    lost = (LOST_EXTENT, LOST_YAW)
+    for job in task_jobs(world, context.task, context.plan):
+        obj, text = job.obj, by_obj[job.obj]
+        relation, support = job.placement.relation, caption_of(job.support, layout)
+        placed = text is not None and text.related(relation, support)
         if obj in holder:
             pos = tcp_pose(world, holder[obj]).pos_m - np.array([0, 0, job.grasp.tcp_offset_z_m])
-            objects[obj], why_not[obj] = _estimated(pos, job.yaw_rad, lost_all), "held"
-        elif not dropped and (job.place_step <= step or violated is not None):
-            objects[obj] = _estimated(job.target_m, job.yaw_rad, lost_all)
-            why_not[obj] = violated
-        elif dropped or pick_step.get(obj, len(context.plan)) < step:
-            tcp = tcp_pose(world, job.placement.robot).pos_m  # it left this gripper on the way
-            pos = np.array([tcp[0], tcp[1], table_z + DEFAULT_HALF_EXTENT_M])
-            objects[obj] = _estimated(pos, DEFAULT_YAW_RAD, lost_all)
-            why_not[obj] = violated or f"{obj} left the gripper before its place step"
-        else:
-            objects[obj] = _estimated(_nominal_position(world, obj), DEFAULT_YAW_RAD, lost_all)
-            why_not[obj] = f"{obj} is not delivered yet"
-    for obj in layout.objects:  # items no placement names: at their nominal spot
+            objects[obj], why_not[obj] = _estimated(pos, job.yaw_rad, lost), "held"
+            continue
+        if text is None or text.xy_m is None:
+            done = job.place_step <= context.interrupted_step
+            pos = job.target_m if done else _nominal_position(world, obj)
+            objects[obj] = _estimated(pos, job.yaw_rad if done else DEFAULT_YAW_RAD, _LOST_ALL)
+            why_not[obj] = f"{obj} is not visible in the description"
+            continue
+        z = float(job.target_m[2]) if placed else heights.of(obj)
+        pos = np.array([*text.xy_m, z])
+        objects[obj] = _estimated(pos, job.yaw_rad if placed else DEFAULT_YAW_RAD, lost)
+        why_not[obj] = None if placed else f"described: {text.caption} not {relation} {support}"
+    for obj in layout.objects:  # items no placement names
         if obj not in objects:
-            objects[obj] = _estimated(_nominal_position(world, obj), DEFAULT_YAW_RAD, lost_all)
+            text = by_obj[obj]
+            if text is None or text.xy_m is None:
+                pos = _nominal_position(world, obj)
+            else:
+                pos = np.array([*text.xy_m, heights.of(obj)])
+            objects[obj] = _estimated(pos, DEFAULT_YAW_RAD, lost)
     return SceneEstimate("text", objects, holder, human_held, why_not)
+
+
+class _SupportHeights:
+    """The height of an object's origin inferred from its described support: half a
+    default cube above the supporting surface (a fixture's or the table's top, or its floor
+    for ``inside``; a described object's inferred top), the table's when none is stated."""
+
+    def __init__(self, world: World, by_obj: dict[str, ObjectDescription | None]) -> None:
+        layout = world.layout
+        self.by_caption = {caption_of(o, layout): o for o in layout.objects}
+        self.fixtures = {caption_of(f, layout): body_box_m(world, f) for f in layout.fixtures}
+        self.table_z_m = table_top_z_m(world)
+        self.by_obj = by_obj
+        self._memo: dict[str, float] = {}
+
+    def of(self, obj: str, depth: int = 0) -> float:
+        if obj in self._memo:
+            return self._memo[obj]
+        floor = self.table_z_m
+        text = self.by_obj.get(obj)
+        for relation, other in () if text is None else text.relations:
+            if other in self.fixtures:
+                lo, hi = self.fixtures[other]
+                floor = float(lo[2] if relation == "inside" else hi[2])
+                break
+            if other in self.by_caption and depth < len(self.by_obj):
+                floor = self.of(self.by_caption[other], depth + 1) + DEFAULT_HALF_EXTENT_M
+                break
+        self._memo[obj] = floor + DEFAULT_HALF_EXTENT_M
+        return self._memo[obj]
 
 
 def _nominal_position(world: World, obj: str) -> np.ndarray:
@@ -196,13 +220,20 @@ def _nominal_position(world: World, obj: str) -> np.ndarray:
 
 
 def framework_estimate(
-    framework: str, world: World, context: RecoveryContext, task: TaskConfig
+    framework: str,
+    world: World,
+    context: RecoveryContext,
+    task: TaskConfig,
+    description: str | None = None,
 ) -> SceneEstimate:
     """The scene ``framework``'s task-level planner sees under ``representation``: rebuilt
-    from what its recovery observation carries (the facts' ``recovery_observation``)."""
+    from what its recovery observation carries (the facts' ``recovery_observation``;
+    ``description``: the text of a textual framework, :mod:`.description`)."""
     observation = framework_named(framework).recovery_observation
     if observation == "scene_graph":
         return full_state_estimate(world, context.task)
     if observation == "keypoints":
         return keypoint_estimate(world, context, task)
-    return text_estimate(world, context)
+    if description is None:
+        raise ValueError(f"{framework!r} plans on a scene description; none was given")
+    return text_estimate(world, context, description)

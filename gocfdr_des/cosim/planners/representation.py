@@ -10,6 +10,7 @@ estimate is the physics state, so its command is exactly the symbolic replanner'
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 from gocfdr_des.cosim.planners.context import RecoveryContext
@@ -30,11 +31,16 @@ class RepresentationReplanner(SymbolicReplanner):
         framework: A registered framework's name (``fdr.framework``).
         task: The task as the frameworks' prompts describe it (the keypoint prompt is
             built from it, as the registered framework's ``observe`` does).
+        describe: The scene description of the current state, for a framework whose
+            observation is text (:mod:`~gocfdr_des.cosim.frame_description`); None for
+            the others.
     """
 
     framework: str
     task: TaskConfig
+    describe: Callable[[], str] | None = None
 
     def estimate(self, world: World, context: RecoveryContext) -> SceneEstimate:
         """The scene estimate rebuilt from the framework's observation alone."""
-        return framework_estimate(self.framework, world, context, self.task)
+        description = None if self.describe is None else self.describe()
+        return framework_estimate(self.framework, world, context, self.task, description)

@@ -150,6 +150,8 @@ def _episode_row(
         "rounds": t.rounds,
         "attempts": t.attempts,
         "false_alarms": result.false_alarms,
+        "false_alarms_acted": result.false_alarms_acted,
+        "false_alarm_halt_s": result.false_alarm_halt_s,
         "sim_time_s": result.sim_time_s,
         "frames_captured": result.frames_captured,
         "frames_processed": result.frames_processed,

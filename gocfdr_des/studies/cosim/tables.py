@@ -38,8 +38,23 @@ def cosim_summary(episodes: pd.DataFrame, confidence: float) -> pd.DataFrame:
         row["rounds_mean"] = float(group["rounds"].mean())
         row["attempts_mean"] = float(group["attempts"].mean())
         row["sim_time_mean_s"] = float(group["sim_time_s"].mean())
+        row.update(_false_alarm_columns(group))
         rows.append(row)
     return pd.DataFrame(rows)
+
+
+def _false_alarm_columns(group: pd.DataFrame) -> dict[str, float | None]:
+    """False alarms per episode, the share acted on, and the robot's halt per acted one."""
+    if "false_alarms" not in group.columns:
+        return {}
+    raised = float(group["false_alarms"].sum())
+    acted = float(group.get("false_alarms_acted", pd.Series([0.0])).sum())
+    halt = float(group.get("false_alarm_halt_s", pd.Series([0.0])).sum())
+    return {
+        "false_alarms_mean": raised / len(group),
+        "false_alarms_acted_mean": acted / len(group),
+        "false_alarm_halt_mean_s": halt / acted if acted else None,
+    }
 
 
 def cosim_breakdown(summary: pd.DataFrame, points: pd.DataFrame) -> pd.DataFrame:
