@@ -29,6 +29,7 @@ from typing import Any
 
 import pandas as pd
 
+from gocfdr_des.reporting.claims_sweep import gap_span, swept_inputs
 from gocfdr_des.reporting.claims_verdict import judge
 from gocfdr_des.results import files
 from gocfdr_des.results.statistics import wilson_interval
@@ -78,6 +79,8 @@ class ClaimRuns:
     replay: list[Path] = field(default_factory=list)
     own: list[Path] = field(default_factory=list)
     sensitivity: list[Path] = field(default_factory=list)
+    sweeps: list[Path] = field(default_factory=list)  # claims: sweep (a baseline input swept)
+    swept: dict[str, str] = field(default_factory=dict)  # the swept keys by folder name
     provenance: dict[str, dict[str, str]] = field(default_factory=dict)  # by run folder name
     variant: dict[str, str] = field(default_factory=dict)  # report.claims_variant by name
 
@@ -104,8 +107,33 @@ def runs_by_reference(reports: Path, scenarios: Path) -> dict[str, ClaimRuns]:
             slot.variant[folder.name] = str(report["claims_variant"])
         if raw.get("sensitivity"):
             slot.sensitivity.append(folder)
+        elif mode == "sweep":
+            slot.sweeps.append(folder)
+            slot.swept[folder.name] = swept_inputs(raw)
         else:
             (slot.own if mode == "own" else slot.replay).append(folder)
+    return out
+
+
+def _sweep_sensitivity(reference: Reference, slot: ClaimRuns) -> dict[str, dict[str, Any]]:
+    """Each success-gap claim's range over the settings of a swept baseline input
+    (:mod:`gocfdr_des.reporting.claims_sweep`)."""
+    out: dict[str, dict[str, Any]] = {}
+    for folder, summary in _read_all(slot.sweeps, files.COSIM_SUMMARY_CSV):
+        for item in reference.success_claims:
+            for kind, number in _BOUND.findall(item.claim):
+                entry = gap_span(
+                    summary,
+                    item.level,
+                    item.baseline,
+                    min if kind == "at least" else max,
+                    paper=float(number),
+                    nominal=slot.variant.get(folder.name),
+                    run=folder,
+                    inputs=slot.swept.get(folder.name, ""),
+                )
+                if entry is not None:
+                    out[f"{success_name(item.level, item.baseline, item.claim)} [{kind}]"] = entry
     return out
 
 
@@ -395,7 +423,7 @@ def build_claims(reports: Path, scenarios: Path) -> list[ClaimRow]:
     for path in sorted((scenarios / "reference").glob("*.yaml")):
         reference = load_reference(path)
         slot = where.get(path.name, ClaimRuns())
-        sens = _sensitivity(slot.sensitivity)
+        sens = {**_sensitivity(slot.sensitivity), **_sweep_sensitivity(reference, slot)}
         replay = _column(reference, path.stem, slot, "replay")
         own = _column(reference, path.stem, slot, "own")
         models = _model_success_claims(reference, path.stem, path.parent)

@@ -63,6 +63,11 @@ def judge(claim: Claim) -> None:
         reach = sens.get("reproducing_input") if sens else None
         if isinstance(reach, str) and reach:
             claim.reason = f"gap {gap:+.3g} {unit}; " + _reach_words(claim, sens, paper, unit)
+        elif sens.get("settings"):  # a swept baseline input (claims: sweep)
+            claim.reason = (
+                f"gap {gap:+.3g} {unit}; the paper's value lies between settings of "
+                f"`{sens['top_inputs']}` ({sens['settings']})"
+            )
         else:
             claim.reason = (
                 f"gap {gap:+.3g} {unit}; no single input reaches it, a combination in "

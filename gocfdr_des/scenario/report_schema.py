@@ -30,12 +30,14 @@ class ReportConfig(StrictModel):
         241, ge=2, description="points of the analytic curves; at most 100,000 unless --no-limits"
     )
     reference: str | None = Field(None, description="paper values to compare against (YAML)")
-    claims: bool | Literal["replay", "own"] = Field(
+    claims: bool | Literal["replay", "own", "sweep"] = Field(
         True,
         description="the claims table's (CLAIMS.md) column for this run's values of its "
         "reference: replay (true: the paper's measured inputs through this project's "
-        "models) or own (every input measured or computed by this project); false: "
-        "not judged",
+        "models) or own (every input measured or computed by this project); sweep: a "
+        "co-simulation sweep of one baseline input (labelled fdr.variant rows beside one "
+        "GoC row per task) whose span of each success gap is that claim's sensitivity "
+        "range; false: not judged",
     )
     provenance: dict[str, str] = Field(
         default_factory=dict,
@@ -47,7 +49,8 @@ class ReportConfig(StrictModel):
     claims_variant: str | None = Field(
         None,
         description="the fdr.variant whose rows stand for GoC in the claims table (an "
-        "own-system co-simulation that also runs a reference variant)",
+        "own-system co-simulation that also runs a reference variant); claims: sweep: the "
+        "variant at the nominal setting",
     )
 
     @field_validator("provenance")

@@ -16,7 +16,9 @@ from gocfdr_des.errors import ScenarioError
 from gocfdr_des.results import files, store
 from gocfdr_des.results.paired import paired_markdown, paired_outcomes
 from gocfdr_des.results.provenance import environment_section, overrides_note, paper_warning
+from gocfdr_des.studies.cosim.false_alarm_table import false_alarm_markdown
 from gocfdr_des.studies.cosim.reconcile import reconciliation_markdown
+from gocfdr_des.studies.cosim.variant_gaps import row_label, variant_gap_markdown
 from gocfdr_des.vocabulary import PROPOSED_FRAMEWORK, recovery_information_source
 
 
@@ -33,9 +35,7 @@ def summary_markdown(summary: pd.DataFrame) -> str:
         "|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for _, r in summary.sort_values(["level", "task", "framework"]).iterrows():
-        label = (
-            r["variant"] if isinstance(r.get("variant"), str) and r["variant"] else r["framework"]
-        )
+        label = row_label(r)
         ci = " [n/a]"  # no interval from fewer than two episodes
         if not pd.isna(r.get("fdr_ci_low_s", math.nan)) and math.isfinite(r["fdr_ci_low_s"]):
             ci = f" [{r['fdr_ci_low_s']:.2f}, {r['fdr_ci_high_s']:.2f}]"
@@ -102,7 +102,7 @@ def figure(summary: pd.DataFrame, path: Path, title: str) -> None:
     fig, (left, right) = plt.subplots(1, 2, figsize=(12.5, 4.2), dpi=150)
     part = summary.sort_values(["task", "framework"])
     labels = [
-        f"{r['framework'].replace('_constraint', '')}\n{r['task'].split('_')[0]}"
+        f"{row_label(r).replace('_constraint', '')}\n{r['task'].split('_')[0]}"
         for _, r in part.iterrows()
     ]
     x = range(len(part))
@@ -207,7 +207,11 @@ def ordered_media(
 
 
 def twin_comparison_line(episodes: pd.DataFrame) -> str:
-    """How often the contours twin's verdict differed from the boxes twin's."""
+    """How often the contours twin's verdict differed from the boxes twin's (over the
+    contours episodes, where a sweep also ran the boxes)."""
+    swept = episodes.get("cosim.twin.geometry")
+    if swept is not None:
+        episodes = episodes[swept == "contours"]
     checks = int(episodes["twin_verifications"].fillna(0).sum())
     differ = int(episodes["twin_disagreements"].fillna(0).sum())
     missing = int(episodes["twin_missing_bodies"].fillna(0).sum())
@@ -261,6 +265,8 @@ def write_cosim_reports(out_dir: str | Path) -> Path:
         f"![success]({files.COSIM_PNG})\n",
     ]
     sections += _success_sections(runs, summary, manifest)
+    sections += _variant_sections(summary)
+    sections += _false_alarm_sections(episodes)
     sections += _paired_sections(episodes)
     sections += _reconciliation_sections(runs)
     if "twin_disagreements" in episodes.columns:
@@ -284,6 +290,8 @@ def _success_sections(runs: store.RunStore, summary: pd.DataFrame, manifest: dic
     )
     scenario = runs.json(files.SCENARIO_JSON) if runs.exists(files.SCENARIO_JSON) else {}
     information = (scenario.get("cosim") or {}).get("recovery_information", "full_state")
+    if variant_gap_markdown(summary):  # a baseline input swept: its own section compares
+        return []
     comparison = success_comparison(summary, claims, information)
     if not comparison:
         return []
@@ -296,6 +304,38 @@ def _success_sections(runs: store.RunStore, summary: pd.DataFrame, manifest: dic
         "planner rebuilds the scene from its own observation only).\n",
         paper_warning(manifest),
         comparison,
+    ]
+
+
+def _variant_sections(summary: pd.DataFrame) -> list:
+    """GoC against each labelled baseline variant ([] without one)."""
+    table = variant_gap_markdown(summary)
+    if not table:
+        return []
+    return [
+        "## GoC against each baseline variant\n",
+        "Each variant is one setting of a baseline input (its label); GoC's row of the same "
+        "task, on the same episodes (replication r: the same scene, fault and fault time), "
+        "is the reference. Gap: GoC's success rate minus the variant's, in percentage "
+        "points (`studies/cosim/variant_gaps.py`).\n",
+        table,
+    ]
+
+
+def _false_alarm_sections(episodes: pd.DataFrame) -> list:
+    """The false alarms per point ([] without one)."""
+    table = false_alarm_markdown(episodes)
+    if not table:
+        return []
+    return [
+        "## False alarms\n",
+        "A false alarm is a check whose scene graph shows a fault the physics does not have "
+        "(perception errors; with the exact graph, a physics event no injected fault caused). "
+        "Under `cosim.false_alarms: act` each one raised while no attempt is open stops the "
+        "robot, asks the recovery model (its first round at the edge) and resumes the "
+        "interrupted step; the halt runs from the stop's arrival to the resume's "
+        "(`cosim/false_alarm_response.py`).\n",
+        table,
     ]
 
 

@@ -66,6 +66,32 @@ def _global_text(row: pd.Series) -> str:
     )
 
 
+def _ranking_lines(rows: pd.DataFrame) -> list[str]:
+    """Whether the global design ranks the two most influential inputs apart: their 95 %
+    intervals (Morris mu*, Sobol' ST; SALib's bootstrap) overlap or not."""
+    sobol = (rows.get("method") == "sobol").any() if "method" in rows.columns else False
+    value, conf = ("ST", "ST_conf") if sobol else ("mu_star", "mu_star_conf")
+    if value not in rows.columns or conf not in rows.columns:
+        return []
+    ranked = rows.dropna(subset=[value, conf]).sort_values(value, ascending=False)
+    if len(ranked) < 2 or not float(ranked[value].iloc[0]) > 0:
+        return []
+    (first, second) = (ranked.iloc[0], ranked.iloc[1])
+    low_first = float(first[value]) - float(first[conf])
+    high_second = float(second[value]) + float(second[conf])
+    name = "mu*" if not sobol else "ST"
+    spans = (
+        f"`{first['input']}` {name} {_num(first[value], 3)} +- {_num(first[conf], 2)}, "
+        f"`{second['input']}` {_num(second[value], 3)} +- {_num(second[conf], 2)}"
+    )
+    if low_first > high_second:
+        return [f"- The global design ranks the first apart from the second ({spans})."]
+    return [
+        f"- The global design does not rank the first two apart: their 95 % intervals "
+        f"overlap ({spans}); a larger design would be needed to order them."
+    ]
+
+
 def _inputs(top: object) -> str:
     if not isinstance(top, str) or not top:
         return "none (no input moves it)"
@@ -193,6 +219,7 @@ def _per_output_lines(summary: pd.DataFrame, table: pd.DataFrame, out: Path) -> 
                 f"{_num(r['input_high'])} -> {_num(r['output_at_high'])} (swing "
                 f"{_num(r['swing'], 3)}; {_global_text(r)})"
             )
+        lines += _ranking_lines(rows)
         paper = s["paper"]
         if paper is None or pd.isna(paper):
             lines.append("- The paper gives a bound, not a value, here.")
