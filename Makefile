@@ -16,10 +16,14 @@ EDITABLE = $(BIN)/python -m pip install --quiet --no-deps --no-build-isolation -
 # leaves them out (make slm-loop runs them; their committed runs are skipped by the diff)
 MODEL_SCENARIOS := $(shell grep -l recovery_model scenarios/paper/*.yaml)
 MODEL_RUNS := $(foreach s,$(MODEL_SCENARIOS),paper/$(basename $(notdir $(s))))
-PAPER_SCENARIOS := $(filter-out $(MODEL_SCENARIOS),$(wildcard scenarios/paper/*.yaml))
+# long co-simulation sweeps (minutes each; make long-runs reruns them): copied likewise
+LONG_SCENARIOS := $(shell grep -l '^\# long run:' scenarios/paper/*.yaml)
+LONG_RUNS := $(foreach s,$(LONG_SCENARIOS),paper/$(basename $(notdir $(s))))
+COPIED_RUNS := $(MODEL_RUNS) $(LONG_RUNS)
+PAPER_SCENARIOS := $(filter-out $(MODEL_SCENARIOS) $(LONG_SCENARIOS),$(wildcard scenarios/paper/*.yaml))
 EXAMPLE_SCENARIOS := $(wildcard scenarios/examples/*.yaml)
 
-.PHONY: setup setup-llama setup-open3d reports refresh-reports slm-loop refresh-slm-loop test repro-check lint lock docs bench slm-model clean profiles \
+.PHONY: setup setup-llama setup-open3d reports refresh-reports slm-loop refresh-slm-loop long-runs refresh-long-runs test repro-check lint lock docs bench slm-model clean profiles \
 	projected-profiles projection-table conv-calibration projection-validation calibration-validation
 
 $(BASE_STAMP): pyproject.toml requirements/base.txt requirements/build.txt
@@ -58,15 +62,15 @@ BATCH = MPLBACKEND=Agg MUJOCO_GL=egl $(BIN)/gocfdr batch $(PAPER_SCENARIOS) $(EX
 
 reports: $(BASE_STAMP)
 	rm -rf $(REPORTS_OUT)
-	@# the model-in-the-loop runs are copied, not rerun (make slm-loop reruns them), so that
-	@# CLAIMS.md's own-system column has them
-	$(foreach r,$(MODEL_RUNS),mkdir -p $(REPORTS_OUT)/$(dir $(r)) && cp -r reports/$(r) $(REPORTS_OUT)/$(r) &&) true
+	@# the model-in-the-loop and long runs are copied, not rerun (make slm-loop and make
+	@# long-runs rerun them), so that CLAIMS.md's own-system column has them
+	$(foreach r,$(COPIED_RUNS),mkdir -p $(REPORTS_OUT)/$(dir $(r)) && cp -r reports/$(r) $(REPORTS_OUT)/$(r) &&) true
 	$(BATCH) --out-root $(REPORTS_OUT)
 	$(MAKE) --no-print-directory projection-table PERCEPTION_OUT=$(REPORTS_OUT)/perception
 	$(MAKE) --no-print-directory projection-validation PERCEPTION_OUT=$(REPORTS_OUT)/perception
 	$(MAKE) --no-print-directory calibration-validation INFERENCE_OUT=$(REPORTS_OUT)/inference
 	@echo "reports written under $(REPORTS_OUT)/; compared with the committed reports/:"
-	$(BIN)/gocfdr diff reports $(REPORTS_OUT) $(foreach r,$(MODEL_RUNS),--skip $(r))
+	$(BIN)/gocfdr diff reports $(REPORTS_OUT) $(foreach r,$(COPIED_RUNS),--skip $(r))
 
 # Rewrite the committed reports/ (after a change of results; commit what it changes).
 refresh-reports: $(BASE_STAMP)
@@ -94,6 +98,20 @@ slm-loop: $(STAMP)
 
 refresh-slm-loop: $(STAMP)
 	$(SLM_BATCH) --out-root reports --force
+
+# The long co-simulation sweeps (the textual baseline's description coarseness, the contour
+# twin and the perception pipeline in the loop beside their abstractions: minutes each on
+# 2 cores) into a fresh $(LONG_OUT), compared with the committed runs; refresh-long-runs
+# rewrites the committed ones
+LONG_OUT ?= out/long-runs
+LONG_BATCH = MPLBACKEND=Agg MUJOCO_GL=egl $(BIN)/gocfdr batch $(LONG_SCENARIOS)
+long-runs: $(BASE_STAMP)
+	rm -rf $(LONG_OUT)
+	$(LONG_BATCH) --out-root $(LONG_OUT)
+	$(foreach r,$(LONG_RUNS),$(BIN)/gocfdr diff reports/$(r) $(LONG_OUT)/$(r) &&) true
+
+refresh-long-runs: $(BASE_STAMP)
+	$(LONG_BATCH) --out-root reports --force
 
 # The measured and projected perception profiles (minutes: renders and runs the pipeline;
 # not part of `make reports`) and the table that sets them against Table II

@@ -32,6 +32,11 @@ MODEL_IN_LOOP = {p for p in shipped_scenarios() if "recovery_model" in p.read_te
 """Scenarios with the recovery SLM in the loop (checked by tests/slm/test_committed_adapter.py,
 a file of its own, so that the model's load runs beside the catalogue's other scenarios)."""
 
+LONG_RUNS = {p for p in shipped_scenarios() if p.read_text().startswith("# long run:")}
+"""Co-simulation sweeps that `make reports` copies (make long-runs reruns them; the
+Makefile's LONG_SCENARIOS, by the same first line): checked on their first task only,
+every variant of it."""
+
 #: the per-replication table of each study kind (file, and how to read it)
 PER_REPLICATION = {
     "latency": "samples.parquet",
@@ -68,8 +73,25 @@ def _made_here(committed) -> bool:
     return bool(recorded) and fingerprint(recorded) == fingerprint(environment())
 
 
+def _as_committed(fresh: pd.DataFrame, expected: pd.DataFrame) -> pd.DataFrame:
+    """A CSV carries no dtypes: a float column whose first replications are whole numbers
+    (a false-alarm halt of 0.0) reads as integers, a text column they leave empty as
+    floats; compare such a column as the committed one's dtype."""
+    widen = {}
+    for c in fresh.columns:
+        if c not in expected.columns:
+            continue
+        whole = pd.api.types.is_integer_dtype(fresh[c])
+        if whole and pd.api.types.is_float_dtype(expected[c]):
+            widen[c] = "float64"
+        elif fresh[c].isna().all() and not pd.api.types.is_numeric_dtype(expected[c]):
+            widen[c] = expected[c].dtype
+    return fresh.astype(widen) if widen else fresh
+
+
 def _assert_reproduced(kind: str, fresh: pd.DataFrame, expected: pd.DataFrame, exact: bool):
     fresh, expected = fresh.reset_index(drop=True), expected.reset_index(drop=True)
+    fresh = _as_committed(fresh, expected)
     # a difference here means a changed model or a stale committed report (make reports)
     if exact:
         pd.testing.assert_frame_equal(fresh, expected, check_exact=True)
@@ -89,6 +111,8 @@ def check_reproduces(path, tmp_path) -> None:
         return
     limit = 1 if kind == "cosim" else 4  # MuJoCo episodes cost seconds each
     cap = [] if scenario.spec.replications.count <= limit else [f"replications.count={limit}"]
+    if path in LONG_RUNS:
+        cap.append("sweep.grid.fdr.task=[workpiece_sorting]")
     if kind == "cosim" and scenario.name != "cosim_task_level":
         cap.append("cosim.render.episodes=0")  # one scenario's media are enough to check
     elif kind == "cosim":  # rendered on the CPU: small frames, one a second, are enough
@@ -113,6 +137,8 @@ def check_reproduces(path, tmp_path) -> None:
     name = PER_REPLICATION[kind]
     fresh = _first_replications(_read(out / name), limit)
     expected = _first_replications(_read(committed / name), limit)
+    if path in LONG_RUNS:  # the capped run covers its first task only
+        expected = expected[expected["task"].isin(set(fresh["task"]))]
     assert len(fresh) > 0
     _assert_reproduced(kind, fresh, expected, exact=_made_here(committed))
 

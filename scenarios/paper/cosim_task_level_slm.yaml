@@ -5,6 +5,11 @@
 # fdr.goc.teacher names none). Each point is paired with the teacher's row on the same episodes
 # (cosim.recovery_model: null, the symbolic replanner on the physics state), the reference.
 #
+# GoC's checks run on the scene graph with the trained scene-graph network's measured error
+# rates (models/perception/accuracy.json, per fault state: the statistical abstraction of
+# the pipeline, validated against it in cosim_perception_validation), and its false alarms
+# act: each stops the robot, asks the recovery model and resumes.
+#
 # The edge time of every call is the inference cost model of fdr.goc.task_model, the paper's
 # Llama-3.2-1B on the paper's 4 x A100 (fdr_frameworks.yaml); the SLM's wall time on this
 # machine is recorded beside it (episode timing), never in the result tables.
@@ -19,11 +24,14 @@ description: >-
   recovery SLM, beside the symbolic teacher on the same episodes.
 cosim:
   render: {episodes: 0}
+  perception_noise: {from_accuracy: ../../models/perception/accuracy.json}
 report:
   claims: own                     # CLAIMS.md's own-system column for the task-level gaps
   claims_variant: goc + LoRA SLM  # GoC's rows; the baselines come from cosim_task_level
   provenance:
     recovery_commands: "measured: the LoRA SmolLM2-135M adapter's own commands (models/slm, ct2-int8)"
+    perception: "measured: GoC's checks see the scene graph with the trained network's error rates; its recovery prompt carries the 3D-SG of the physics state"
+    detection: "measured: GoC's checks on the scene graph with the trained network's per-relation error rates (models/perception/accuracy.json), false alarms acting"
 sweep:
   grid:
     fdr.task: [workpiece_sorting, grocery_packing, parcel_palletising]
