@@ -1,3 +1,4 @@
+# long run: `make reports` copies its committed run, `make long-runs` reruns it
 # The motion-level co-simulation with GoC's own perception (CLAIMS.md's own-system column of
 # the motion-level success claims): GoC's checks run on the scene graph with the trained
 # scene-graph network's measured per-relation error rates (models/perception/accuracy.json,
