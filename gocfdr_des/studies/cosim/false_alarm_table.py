@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import pandas as pd
 
+from gocfdr_des.studies.cosim.tables import false_alarm_columns
 from gocfdr_des.studies.cosim.variant_gaps import row_label
 
 __all__ = ["false_alarm_markdown"]
@@ -25,15 +26,16 @@ def false_alarm_markdown(episodes: pd.DataFrame) -> str:
         raised = int(group["false_alarms"].sum())
         if not raised:
             continue
-        first = group.iloc[0]
-        acted = int(group.get("false_alarms_acted", pd.Series([0])).sum())
-        halt = float(group.get("false_alarm_halt_s", pd.Series([0.0])).sum())
+        first, n = group.iloc[0], len(group)
+        means = false_alarm_columns(group)  # the summary's per-point columns
+        acted = round(means["false_alarms_acted_mean"] * n)
+        halt = means["false_alarm_halt_mean_s"]
         frames = int(group["frames_processed"].sum())
         lines.append(
-            f"| {row_label(first)} | {first['task']} | {len(group)} | "
-            f"{raised / len(group):.1f} | {100 * raised / frames:.1f} | {acted}/{raised} | "
-            f"{halt / acted if acted else float('nan'):.3f} | "
+            f"| {row_label(first)} | {first['task']} | {n} | "
+            f"{means['false_alarms_mean']:.1f} | {100 * raised / frames:.1f} | {acted}/{raised} | "
+            f"{halt if halt is not None else float('nan'):.3f} | "
             f"{group['sim_time_s'].mean():.1f} | "
-            f"{int(group['success'].astype(bool).sum())}/{len(group)} |"
+            f"{int(group['success'].astype(bool).sum())}/{n} |"
         )
     return "\n".join(lines) + "\n"

@@ -264,8 +264,9 @@ def write_cosim_reports(out_dir: str | Path) -> Path:
         summary_markdown(summary),
         f"![success]({files.COSIM_PNG})\n",
     ]
-    sections += _success_sections(runs, summary, manifest)
-    sections += _variant_sections(summary)
+    variants = variant_gap_markdown(summary)  # "" unless a baseline input was swept
+    sections += _success_sections(runs, summary, manifest, swept=bool(variants))
+    sections += _variant_sections(variants)
     sections += _false_alarm_sections(episodes)
     sections += _paired_sections(episodes)
     sections += _reconciliation_sections(runs)
@@ -281,7 +282,9 @@ def write_cosim_reports(out_dir: str | Path) -> Path:
     return runs.path(files.REPORT_MD)
 
 
-def _success_sections(runs: store.RunStore, summary: pd.DataFrame, manifest: dict) -> list:
+def _success_sections(
+    runs: store.RunStore, summary: pd.DataFrame, manifest: dict, *, swept: bool = False
+) -> list:
     """GoC's success rate against the baselines' beside the paper's statements."""
     claims = (
         runs.json(files.REFERENCE_JSON).get("success_claims", [])
@@ -290,7 +293,7 @@ def _success_sections(runs: store.RunStore, summary: pd.DataFrame, manifest: dic
     )
     scenario = runs.json(files.SCENARIO_JSON) if runs.exists(files.SCENARIO_JSON) else {}
     information = (scenario.get("cosim") or {}).get("recovery_information", "full_state")
-    if variant_gap_markdown(summary):  # a baseline input swept: its own section compares
+    if swept:  # a baseline input swept: its own section compares
         return []
     comparison = success_comparison(summary, claims, information)
     if not comparison:
@@ -307,9 +310,8 @@ def _success_sections(runs: store.RunStore, summary: pd.DataFrame, manifest: dic
     ]
 
 
-def _variant_sections(summary: pd.DataFrame) -> list:
+def _variant_sections(table: str) -> list:
     """GoC against each labelled baseline variant ([] without one)."""
-    table = variant_gap_markdown(summary)
     if not table:
         return []
     return [

@@ -38,12 +38,12 @@ def cosim_summary(episodes: pd.DataFrame, confidence: float) -> pd.DataFrame:
         row["rounds_mean"] = float(group["rounds"].mean())
         row["attempts_mean"] = float(group["attempts"].mean())
         row["sim_time_mean_s"] = float(group["sim_time_s"].mean())
-        row.update(_false_alarm_columns(group))
+        row.update(false_alarm_columns(group))
         rows.append(row)
     return pd.DataFrame(rows)
 
 
-def _false_alarm_columns(group: pd.DataFrame) -> dict[str, float | None]:
+def false_alarm_columns(group: pd.DataFrame) -> dict[str, float | None]:
     """False alarms per episode, the share acted on, and the robot's halt per acted one."""
     if "false_alarms" not in group.columns:
         return {}
