@@ -14,7 +14,10 @@ with ``F = 2 N tokens + sum_j 4 L d p_j (q_j + p_j / 2)`` (``N`` parameters, ``L
 weights and ``kv`` the KV bytes per token. Weights are read once per step whatever its
 batch; activations and KV grow with it. With one request this is the cost model's own
 decode step (:meth:`~gocfdr_des.compute.inference.InferenceCostModel.decode_step_s`), and
-its prefill plus one step overhead.
+its prefill plus one step overhead. A request's images (a vision model's cross-attended
+tokens) add their encoder and cross-attention K/V compute once, to the step that starts
+the request's prompt (:func:`image_prefill_s`), and their cross-attention K/V to every
+step that decodes it.
 
 The scheduler (:class:`BatchEngine`, stated, vLLM-like):
 
@@ -36,7 +39,15 @@ from dataclasses import dataclass, field
 
 from gocfdr_des.compute.inference import InferenceCostModel
 
-__all__ = ["BatchEngine", "Request", "SchedulerConfig", "StepResult", "static_batch_s", "step_s"]
+__all__ = [
+    "BatchEngine",
+    "Request",
+    "SchedulerConfig",
+    "StepResult",
+    "image_prefill_s",
+    "static_batch_s",
+    "step_s",
+]
 
 
 @dataclass(frozen=True)
@@ -54,14 +65,30 @@ class SchedulerConfig:
             )
 
 
+def image_prefill_s(model: InferenceCostModel, image_tokens: int) -> float:
+    """The compute of a request's images, once, in the step that starts its prompt: the
+    vision encoder and the cross-attention K/V projections of the prefill roofline
+    (:meth:`~gocfdr_des.compute.inference.InferenceCostModel.prefill_flops`)."""
+    if not image_tokens:
+        return 0.0
+    card = model.card
+    assert card.vision is not None
+    kv_width = 2 * card.kv_heads * card.head_dim
+    flops = 2 * card.vision.parameters * image_tokens
+    flops += 2 * card.cross_attention_layers * card.hidden_size * kv_width * image_tokens
+    return flops / model._flops_per_s
+
+
 def step_s(
     model: InferenceCostModel,
     decode_contexts: list[int],
     prefill_chunks: list[tuple[int, int]],
     per_request_s: float = 0.0,
+    extra_bytes: float = 0.0,
 ) -> float:
     """One engine step: a decode token for each context in ``decode_contexts`` and each
-    ``(new tokens, tokens already read)`` prompt chunk of ``prefill_chunks``."""
+    ``(new tokens, tokens already read)`` prompt chunk of ``prefill_chunks``; ``extra_bytes``
+    more is read (the decodes' cross-attention K/V of their images)."""
     card = model.card
     tokens = len(decode_contexts) + sum(p for p, _ in prefill_chunks)
     if tokens == 0:
@@ -71,7 +98,7 @@ def step_s(
         4 * card.self_attention_layers * width * p * (q + p / 2) for p, q in prefill_chunks
     )
     kv_tokens = sum(decode_contexts) + sum(q for _, q in prefill_chunks)
-    traffic = card.text_weight_bytes + kv_tokens * card.kv_bytes_per_token
+    traffic = card.text_weight_bytes + kv_tokens * card.kv_bytes_per_token + extra_bytes
     compute_s = flops / model._flops_per_s
     memory_s = traffic / model._bytes_per_s
     requests = len(decode_contexts) + len(prefill_chunks)
@@ -90,6 +117,7 @@ class Request:
     key: object
     prompt_tokens: int
     output_tokens: int
+    image_tokens: int = 0  # vision tokens (cross-attended, not in the prompt)
     read: int = 0  # prompt tokens prefilled
     generated: int = 0
     first_token_s: float | None = None
@@ -191,12 +219,15 @@ class BatchEngine:
         """Admit, plan and cost one step starting at ``now_s``; advance its requests."""
         self._admit()
         decodes, chunks = self._plan()
+        model = self.model
+        images = sum(r.image_tokens for r in decodes)
         duration = step_s(
-            self.model,
+            model,
             [r.context for r in decodes],
             [(p, r.read) for r, p in chunks],
             self.per_request_s,
-        )
+            images * model.card.cross_kv_bytes_per_vision_token if images else 0.0,
+        ) + sum(image_prefill_s(model, r.image_tokens) for r, _ in chunks if r.read == 0)
         end_s = now_s + duration
         result = StepResult(
             duration,

@@ -296,9 +296,7 @@ class CosimEpisode:
             self.env.process(self._constraints(self.plan.per_motion))
 
     def _constraints(self, cost: CallCost) -> Generator[simpy.Event, object, None]:
-        with self.gpus.request(cost.gpus, CHECK_PRIORITY) as grant:
-            yield grant
-            yield self.env.timeout(cost.mean_s)
+        yield from self.network.server.serve_mean(cost, CHECK_PRIORITY)
         self.constraint_calls += 1
 
     def check_collision(self) -> None:

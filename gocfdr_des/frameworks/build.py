@@ -55,7 +55,7 @@ def _uplink(model: DetectionModel, size: int, representation: str, when: str) ->
 
 def _inference_step(stage: str, cost, when: str = "always") -> CostedStep:
     step = Step(stage, "edge", when)  # type: ignore[arg-type]
-    return CostedStep(step, cost.mean_s, None, None, Fixed(cost.mean_s), gpus=cost.gpus)
+    return CostedStep(step, cost.mean_s, None, None, Fixed(cost.mean_s), gpus=cost.gpus, call=cost)
 
 
 def _check_models(section: str, **models: str | None) -> list[str]:

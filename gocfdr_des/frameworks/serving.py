@@ -52,6 +52,9 @@ class CallCost:
     timing: InferenceTiming | None
     distribution: object | None = None  # measured latency or API service
     remote: bool = False  # API-served: takes no edge GPU
+    # the roofline model of a modelled local request (None: measured or API): continuous
+    # batching steps it with the other requests of its model
+    model: InferenceCostModel | None = None
 
     @property
     def mean_s(self) -> float:
@@ -185,6 +188,7 @@ class EdgeServing:
             timing = InferenceTiming(prompt, images, output, measured.ttft_s, measured.tpot_s)
         else:
             timing = model.timing(prompt, output, images, path=f"fdr ({call.role} request)")
+            return CallCost(call, model.tp, prompt, output, images, timing, model=model)
         return CallCost(call, model.tp, prompt, output, images, timing)
 
 

@@ -27,6 +27,9 @@ class CostedStep:
     representation: str | None
     cost: object | None = None  # a gocfdr_des.dists distribution for compute steps
     gpus: int = 1  # edge GPUs the step holds (a tensor-parallel inference takes several)
+    # a language-model step's request (a gocfdr_des.frameworks.serving.CallCost), which a
+    # batching edge server steps with the other requests of its model
+    call: object | None = None
 
 
 class DetectionModel:

@@ -106,6 +106,31 @@ class EfficiencyScale(StrictModel):
     vision: ScaleFactors = ScaleFactors()
 
 
+class BatchingConfig(StrictModel):
+    """How the edge serves concurrent requests of one model (:mod:`gocfdr_des.compute.batching`)."""
+
+    mode: Literal["exclusive", "continuous"] = Field(
+        "exclusive",
+        description="exclusive: one request at a time holds its tensor-parallel group; "
+        "continuous: the model's requests share engine steps (vLLM-like continuous batching)",
+    )
+    token_budget: int = Field(8192, ge=1, description="tokens per engine step")
+    max_running: int = Field(256, ge=1, description="requests decoding at once")
+    chunked_prefill: bool = Field(True, description="prompt chunks ride along the decodes")
+    per_request: float | Literal["fitted"] = Field(
+        "fitted",
+        description="step cost per extra request in the batch, s; 'fitted': the stack's fit "
+        "to compute/data/batching_measurements.yaml (vllm unless fdr.serving.stack says)",
+    )
+
+    @field_validator("per_request")
+    @classmethod
+    def _non_negative(cls, value: float | str) -> float | str:
+        if not isinstance(value, str) and value < 0:
+            raise ValueError(f"per-request step cost {value} s must be >= 0")
+        return value
+
+
 class ServingConfig(StrictModel):
     """Edge language-model serving: accelerators, parallelism, batch, efficiency."""
 
@@ -131,6 +156,13 @@ class ServingConfig(StrictModel):
         "power of two that holds the weights)",
     )
     measured: dict[str, MeasuredInference] = Field(default_factory=dict)
+    batching: BatchingConfig = BatchingConfig()
+
+    @model_serializer(mode="wrap")
+    def _omit_default_batching(self, handler: SerializerFunctionWrapHandler) -> dict[str, Any]:
+        # the exclusive default is left out, so that runs from before the option keep
+        # their resolved scenario and its hash
+        return omit_unset(handler(self), self.batching == BatchingConfig(), ("batching",))
 
     @field_validator("efficiency")
     @classmethod

@@ -24,6 +24,7 @@ from gocfdr_des.results.records import StageRecord
 from gocfdr_des.rng import stream
 from gocfdr_des.scenario.schema import ScenarioSpec
 from gocfdr_des.sim.cell import fault_schedule, ue_distances_m
+from gocfdr_des.sim.edge_server import EdgeServer
 from gocfdr_des.sim.false_alarms import FalseAlarmTally
 from gocfdr_des.sim.frames import Fault
 from gocfdr_des.sim.gpu_pool import GpuPool
@@ -59,6 +60,7 @@ class FdrCell:
     uplink: SharedLink
     downlink: SharedLink
     gpus: GpuPool
+    server: EdgeServer  # how the GPUs serve language-model requests
     ues: list[UEPipeline]
     outcomes: list[FaultOutcome]
     background: list[StageRecord]
@@ -172,11 +174,7 @@ def _per_motion(
     yield env.timeout(phase_s)
     index = 0
     while env.now < stop_s:
-        request_s = env.now
-        with cell.gpus.request(cost.gpus, CHECK_PRIORITY) as grant:
-            yield grant
-            start_s = env.now
-            yield env.timeout(cost.mean_s)
+        request_s, start_s = yield from cell.server.serve_mean(cost, CHECK_PRIORITY)
         cell.background.append(
             StageRecord(
                 frame=index,
@@ -212,7 +210,9 @@ def build_fdr_cell(spec: ScenarioSpec, plan: FrameworkPlan, replication: int = 0
     net = wire_network(env, spec, replication, distances, spec.fdr.serving.gpus, downlink=True)
     assert net.downlink is not None
     sim = spec.simulation
-    cell = FdrCell(env, plan, net.uplink, net.downlink, net.gpus, [], [], [], 0.0, env.event())
+    cell = FdrCell(
+        env, plan, net.uplink, net.downlink, net.gpus, net.server, [], [], [], 0.0, env.event()
+    )
     protocol = net.recovery_protocol(plan, stream(spec.seed, "rep", replication, "recovery"))
     recovery = _ModelledRecovery(cell, protocol, spec.fdr.max_attempts)
     probability = plan.detection_probability

@@ -24,7 +24,7 @@ from gocfdr_des.channel.shared_link import Radio, SharedLink
 from gocfdr_des.frameworks.plan import RecoveryPlan
 from gocfdr_des.frameworks.serving import CallCost
 from gocfdr_des.results.records import StageRecord
-from gocfdr_des.sim.gpu_pool import GpuPool
+from gocfdr_des.sim.edge_server import EdgeServer
 from gocfdr_des.vocabulary import RECOVERY_PRIORITY
 
 
@@ -124,22 +124,6 @@ def send_stop(
     )
 
 
-def serve_request(
-    env: simpy.Environment, gpus: GpuPool, cost: CallCost, rng: np.random.Generator, priority: int
-) -> Generator[simpy.Event, object, tuple[float, float]]:
-    """Serve one inference request: on its tensor-parallel group of edge GPUs (queued by
-    ``priority``), or remotely for an API model; returns (request time, start time)."""
-    request_s = env.now
-    if cost.remote:
-        yield env.timeout(cost.sample_s(rng))
-        return request_s, request_s
-    with gpus.request(cost.gpus, priority) as grant:
-        yield grant
-        start_s = env.now
-        yield env.timeout(cost.sample_s(rng))
-    return request_s, start_s
-
-
 def execution_record(
     ue: int, frame: int, resource: str, start_s: float, end_s: float
 ) -> StageRecord:
@@ -160,11 +144,11 @@ def execution_record(
 
 @dataclass
 class RecoveryProtocol:
-    """The recovery of one cell: its edge GPUs, its downlink and a radio per UE."""
+    """The recovery of one cell: its edge server, its downlink and a radio per UE."""
 
     env: simpy.Environment
     plan: RecoveryPlan
-    gpus: GpuPool
+    server: EdgeServer
     downlink: SharedLink
     down_radios: list[Radio]
     stop_bytes: int
@@ -183,8 +167,8 @@ class RecoveryProtocol:
     ) -> Generator[simpy.Event, object, None]:
         """One inference request of the attempt, at recovery priority; its time drawn from
         ``rng`` (default: the protocol's stream of inference times)."""
-        request_s, start_s = yield from serve_request(
-            self.env, self.gpus, cost, self.rng if rng is None else rng, RECOVERY_PRIORITY
+        request_s, start_s = yield from self.server.serve(
+            cost, self.rng if rng is None else rng, RECOVERY_PRIORITY
         )
         attempt.records.append(
             StageRecord(

@@ -23,6 +23,7 @@ import simpy
 from gocfdr_des.channel.shared_link import Radio, SharedLink
 from gocfdr_des.offloading.scheme_costs import CostedStep
 from gocfdr_des.results.records import StageRecord
+from gocfdr_des.sim.edge_server import EdgeServer, batches_group, serve_group
 from gocfdr_des.sim.frames import Fault, Frame
 from gocfdr_des.sim.gpu_pool import GpuPool
 from gocfdr_des.sim.step_groups import group_steps, plan_groups
@@ -58,6 +59,7 @@ class UEPipeline:
         radio: Radio,
         edge: GpuPool,
         camera: CameraTiming,
+        server: EdgeServer | None = None,
         admission: Admission,
         faults: list[Fault],
         cost_rng: np.random.Generator,
@@ -86,6 +88,7 @@ class UEPipeline:
             "edge": edge,
             "edge_cpu": simpy.Resource(env, capacity=1 << 20),  # cheap checks: no contention
         }
+        self.server = server  # language-model steps go through it when it batches them
         self.detection_probability = detection_probability
         self.detection_rng = detection_rng
         self.on_verdict = on_verdict
@@ -378,6 +381,10 @@ class UEPipeline:
                 yield from self._transfer(frame, steps[0], keep)
                 continue
             location = first.location
+            if location == "edge" and batches_group(self.server, step_items):
+                priority = 0 if (self.edge_priority and frame.claims_motion_fault) else 1
+                yield from serve_group(self, frame, step_items, keep, priority)
+                continue
             device = self.devices[location]
             request_s = env.now
             if location == "edge":

@@ -21,6 +21,7 @@ from gocfdr_des.frameworks.plan import FrameworkPlan
 from gocfdr_des.offloading.scheme_costs import CostedStep
 from gocfdr_des.rng import stream
 from gocfdr_des.scenario.schema import LinkConfig, ScenarioSpec
+from gocfdr_des.sim.edge_server import EdgeServer, ServingMode
 from gocfdr_des.sim.frames import Fault, Frame
 from gocfdr_des.sim.gpu_pool import GpuPool
 from gocfdr_des.sim.recovery import RecoveryProtocol
@@ -110,6 +111,7 @@ class Network:
     gpus: GpuPool
     up_radios: list[Radio]
     down_radios: list[Radio]
+    server: EdgeServer  # the GPU pool and how it serves language-model requests
 
     def recovery_protocol(self, plan: FrameworkPlan, rng: np.random.Generator) -> RecoveryProtocol:
         """The cell's one recovery protocol on its edge GPUs and downlink (``rng``: the
@@ -119,7 +121,7 @@ class Network:
         return RecoveryProtocol(
             self.env,
             plan.recovery,
-            self.gpus,
+            self.server,
             self.downlink,
             self.down_radios,
             plan.stop_bytes,
@@ -152,6 +154,7 @@ class Network:
             link=self.uplink,
             radio=self.up_radios[ue],
             edge=self.gpus,
+            server=self.server,
             camera=camera,
             admission=Admission(sim.frame_policy, sim.queue_capacity, sim.max_in_flight),
             faults=faults,
@@ -206,4 +209,8 @@ def wire_network(
         ue_radio(up_cfg, budget(up_cfg, d), spec, ue, replication)
         for ue, d in enumerate(distances_m)
     ]
-    return Network(env, spec, replication, uplink, down, pool, up_radios, down_radios)
+    mode = ServingMode()
+    if spec.fdr is not None:
+        mode = ServingMode.from_config(spec.fdr.serving.batching, spec.fdr.serving.stack)
+    server = EdgeServer(env, pool, mode)
+    return Network(env, spec, replication, uplink, down, pool, up_radios, down_radios, server)
