@@ -19,11 +19,14 @@ MODEL_RUNS := $(foreach s,$(MODEL_SCENARIOS),paper/$(basename $(notdir $(s))))
 # long co-simulation sweeps (minutes each; make long-runs reruns them): copied likewise
 LONG_SCENARIOS := $(shell grep -l '^\# long run:' scenarios/paper/*.yaml)
 LONG_RUNS := $(foreach s,$(LONG_SCENARIOS),paper/$(basename $(notdir $(s))))
-COPIED_RUNS := $(MODEL_RUNS) $(LONG_RUNS)
-PAPER_SCENARIOS := $(filter-out $(MODEL_SCENARIOS) $(LONG_SCENARIOS),$(wildcard scenarios/paper/*.yaml))
+# the factory capacity study (many MuJoCo cells per point; make factory reruns it): likewise
+FACTORY_SCENARIOS := $(shell grep -l '^\# factory run:' scenarios/paper/*.yaml)
+FACTORY_RUNS := $(foreach s,$(FACTORY_SCENARIOS),paper/$(basename $(notdir $(s))))
+COPIED_RUNS := $(MODEL_RUNS) $(LONG_RUNS) $(FACTORY_RUNS)
+PAPER_SCENARIOS := $(filter-out $(MODEL_SCENARIOS) $(LONG_SCENARIOS) $(FACTORY_SCENARIOS),$(wildcard scenarios/paper/*.yaml))
 EXAMPLE_SCENARIOS := $(wildcard scenarios/examples/*.yaml)
 
-.PHONY: setup setup-llama setup-open3d reports refresh-reports slm-loop refresh-slm-loop long-runs refresh-long-runs test repro-check lint lock docs bench slm-model clean profiles \
+.PHONY: setup setup-llama setup-open3d reports refresh-reports slm-loop refresh-slm-loop long-runs refresh-long-runs factory refresh-factory test repro-check lint lock docs bench slm-model clean profiles \
 	projected-profiles projection-table conv-calibration projection-validation calibration-validation \
 	batching-validation
 
@@ -120,6 +123,19 @@ long-runs: $(BASE_STAMP)
 
 refresh-long-runs: $(BASE_STAMP)
 	$(LONG_BATCH) --out-root reports --force
+
+# The factory capacity study (cells x uplink bandwidth x edge GPUs x framework, one MuJoCo
+# world per cell on one clock: about 11 minutes on 2 cores) into a fresh $(FACTORY_OUT),
+# compared with the committed run; refresh-factory rewrites the committed one
+FACTORY_OUT ?= out/factory
+FACTORY_BATCH = MPLBACKEND=Agg MUJOCO_GL=egl $(BIN)/gocfdr batch $(FACTORY_SCENARIOS)
+factory: $(BASE_STAMP)
+	rm -rf $(FACTORY_OUT)
+	$(FACTORY_BATCH) --out-root $(FACTORY_OUT)
+	$(foreach r,$(FACTORY_RUNS),$(BIN)/gocfdr diff reports/$(r) $(FACTORY_OUT)/$(r) &&) true
+
+refresh-factory: $(BASE_STAMP)
+	$(FACTORY_BATCH) --out-root reports --force
 
 # The measured and projected perception profiles (minutes: renders and runs the pipeline;
 # not part of `make reports`) and the table that sets them against Table II

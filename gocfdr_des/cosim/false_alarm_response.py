@@ -98,7 +98,7 @@ class CosimFalseAlarms:
                 halted.append(env.now)
 
         yield from respond_to_false_alarm(
-            episode.protocol, 0, frame.index, self.rng, stop_robot, first_round
+            episode.protocol, episode.ue, frame.index, self.rng, stop_robot, first_round
         )
         if halted and episode.des_fault is None:  # no real fault took the robot over
             runner.recovery = Proposal((), "resume", runner.resume_index(), resume_only=True)

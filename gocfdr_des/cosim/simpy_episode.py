@@ -33,7 +33,6 @@ simulation time. A robot-human contact is recorded as a collision.
 from __future__ import annotations
 
 from collections.abc import Callable, Generator
-from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
 import mujoco
@@ -41,6 +40,7 @@ import numpy as np
 import simpy
 
 from gocfdr_des.cosim.episode_config import EpisodeConfig
+from gocfdr_des.cosim.episode_draws import EpisodeDraws
 from gocfdr_des.cosim.episode_media import EpisodeRecorder
 from gocfdr_des.cosim.episode_timeline import CosimResult, EpisodeTimeline
 from gocfdr_des.cosim.false_alarm_response import CosimFalseAlarms
@@ -48,12 +48,12 @@ from gocfdr_des.cosim.fault_detection import Detection, detect_motion_fault, det
 from gocfdr_des.cosim.perceived_scene_graph import PipelineSceneGraphBuilder, cached_pipeline
 from gocfdr_des.cosim.physics_recovery import PhysicsRecovery
 from gocfdr_des.cosim.planners.context import Proposal, RecoveryContext
+from gocfdr_des.cosim.shared_cell import SharedCell
 from gocfdr_des.cosim.simpy_runner import CoupledRunner
 from gocfdr_des.errors import ScenarioError
 from gocfdr_des.frameworks.plan import FrameworkPlan
 from gocfdr_des.frameworks.serving import CallCost
 from gocfdr_des.results.records import StageRecord
-from gocfdr_des.rng import stream
 from gocfdr_des.sim.frames import Fault
 from gocfdr_des.sim.recovery import Attempt, execution_record
 from gocfdr_des.sim.ue import CameraTiming
@@ -92,53 +92,6 @@ def task_level_expected(runner: CoupledRunner) -> tuple[Triplet, ...]:
     return tuple(dict.fromkeys((*runner.delivered, *runner.carried_now())))
 
 
-@dataclass(frozen=True)
-class EpisodeDraws:
-    """What replication ``r`` draws: initial state, fault, and the episode's streams."""
-
-    seed: int  # of the initial state
-    fault_kind: str | None
-    fault_time_s: float
-    streams: EpisodeStreams
-    replication: int = 0  # its channel streams (shadowing, fading, bandwidth walk)
-
-
-@dataclass(frozen=True)
-class EpisodeStreams:
-    """The episode's named streams ``rep r / cosim / <name>``, one per kind of draw."""
-
-    camera: np.random.Generator  # phase and jitter
-    stage_costs: np.random.Generator  # the checks' stage times
-    detection: np.random.Generator  # a check flags a fault it shows
-    perception: np.random.Generator  # the scene graph's perception noise
-    recovery_costs: np.random.Generator  # the recovery rounds' inference times
-    planner: np.random.Generator  # the recovery planner's proposals
-    attempt: np.random.Generator  # whether an attempt's plan is usable
-    fault_effect: np.random.Generator  # the fault's effects
-    twin_depth: np.random.Generator  # the depth noise of the contours twin's frames
-    description_depth: np.random.Generator  # the depth noise of the description's frames
-    false_alarm: np.random.Generator  # the inference times of the false alarms' answers
-
-    @classmethod
-    def named(cls, seed: int, replication: int) -> EpisodeStreams:
-        def named(name: str) -> np.random.Generator:
-            return stream(seed, "rep", replication, "cosim", name)
-
-        return cls(
-            camera=named("camera"),
-            stage_costs=named("stage_costs"),
-            detection=named("detection"),
-            perception=named("perception"),
-            recovery_costs=named("recovery_costs"),
-            planner=named("planner"),
-            attempt=named("attempt"),
-            fault_effect=named("fault_effect"),
-            twin_depth=named("twin_depth"),
-            description_depth=named("description_depth"),
-            false_alarm=named("false_alarm"),
-        )
-
-
 class CosimEpisode:
     """One replication of a task with one physical fault under one framework.
 
@@ -155,14 +108,18 @@ class CosimEpisode:
         *,
         record_media: bool = False,
         strategy: Callable[[CosimEpisode], PhysicsRecovery] | None = None,
+        cell: SharedCell | None = None,
     ):
         self.config = config
+        self.cell = cell  # a factory's cell: its clock, network and UE index (None: alone)
+        self.ue = cell.ue if cell is not None else 0
         self._strategy = strategy
         self.plan = plan
         self.task = config.task
+        self.draws = draws
         self.streams = draws.streams
         self.replication = draws.replication
-        self.env = simpy.Environment()
+        self.env = cell.env if cell is not None else simpy.Environment()
         try:
             self.world = World.from_scene(task_spec(self.task).scene, config.control_period_s)
         except TimestepContractError as error:
@@ -251,10 +208,13 @@ class CosimEpisode:
     # -- wiring --------------------------------------------------------------------------
     def _wire(self) -> None:
         spec, env, plan = self.config.network, self.env, self.plan
-        # one UE at its links' own distances; the replication's own channel streams
-        net = wire_network(
-            env, spec, self.replication, [None], self.config.edge_gpus, downlink=True
-        )
+        # alone: one UE at its links' own distances; the replication's own channel streams
+        if self.cell is not None:
+            net = self.cell.network
+        else:
+            net = wire_network(
+                env, spec, self.replication, [None], self.config.edge_gpus, downlink=True
+            )
         assert net.downlink is not None
         self.network = net
         self.uplink, self.downlink, self.gpus = net.uplink, net.downlink, net.gpus
@@ -270,7 +230,7 @@ class CosimEpisode:
         # measured noise or the pipeline: the graph's errors are the checks' errors
         p = 1.0 if self.measured or self.pipeline_graph else plan.detection_probability
         self.pipeline = net.pipeline(
-            0,  # the UE's index in the cell (its only UE)
+            self.ue,  # the UE's index in the cell
             list(plan.detection_steps),
             CameraTiming(period_s, phase_s, spec.camera.jitter_s, "periodic"),
             UEStreams(streams.stage_costs, streams.camera, streams.detection),
@@ -361,6 +321,8 @@ class CosimEpisode:
         costs in the UE pipeline); the scene graph is the capture's, so no detection time is
         taken from the physics event itself."""
         runner = self.runner
+        if runner.finished:  # a factory's finished cell: its robot holds, nothing to find
+            return []
         if self.measured:  # the measured noise of the frames' state: fault-free until the fault
             event = self._fault_event()
             assert self.config.measured_noise is not None
@@ -386,7 +348,7 @@ class CosimEpisode:
         if self.timeline.fault_s is None:
             self.timeline.fault_s = self._fault_time_s(event)
             self.timeline.visible_s = capture_s
-        self.des_fault = Fault(0, self.timeline.attempts, self.timeline.fault_s, event.level)
+        self.des_fault = Fault(self.ue, self.timeline.attempts, self.timeline.fault_s, event.level)
         self.timeline.attempts += 1
         self.detection = found
         return [self.des_fault]
@@ -401,7 +363,7 @@ class CosimEpisode:
         self.env.process(self._stop())
 
     def _stop(self) -> Generator[simpy.Event, object, None]:
-        record = yield from self.protocol.stop(0)
+        record = yield from self.protocol.stop(self.ue)
         self.runner.stop_requested = True
         if self.timeline.stop_arrival_s is None:
             self.timeline.stop_arrival_s = self.env.now
@@ -409,7 +371,7 @@ class CosimEpisode:
 
     def _on_detect(self, fault: Fault) -> None:
         self._record_detecting_frame(fault)
-        attempt = Attempt(ue=0, frame=-1, tally=self.timeline, records=self.timeline.stages)
+        attempt = Attempt(ue=self.ue, frame=-1, tally=self.timeline, records=self.timeline.stages)
         self.env.process(self.protocol.recover(self.recovery, attempt))
 
     def _record_detecting_frame(self, fault: Fault) -> None:
@@ -467,18 +429,27 @@ class CosimEpisode:
             self.timeline.recovery_end_s = self.world.time_s
         if proposal.steps:
             self.timeline.stages.append(
-                execution_record(0, -1, "robot", attempt_start_s, self.world.time_s)
+                execution_record(self.ue, -1, "robot", attempt_start_s, self.world.time_s)
             )
         self.des_fault = None  # the attempt is over; if the fault persists, a new one opens
         self._attempt_closed_s = self.world.time_s
 
     # -- run ----------------------------------------------------------------------------------
     def run(self) -> CosimResult:
+        """Run the episode alone on its own clock, to its end or the horizon."""
         env = self.env
-        hooks = list(self.physics_faults)
-        env.process(self.runner.process(hooks))
-        env.process(self.pipeline.run_camera(self.horizon_s))
+        self.start()
         env.run(until=simpy.AnyOf(env, [self.done, env.timeout(self.horizon_s)]))
+        return self.result()
+
+    def start(self) -> None:
+        """Start the episode's physics and camera processes on its clock."""
+        hooks = list(self.physics_faults)
+        self.env.process(self.runner.process(hooks))
+        self.env.process(self.pipeline.run_camera(self.horizon_s))
+
+    def result(self) -> CosimResult:
+        """The episode's outcome once its clock has stopped (closes its renderers)."""
         if isinstance(self.builder, PipelineSceneGraphBuilder):
             self.builder.close()  # the camera's GL context (its counts stay readable)
         self.recovery.close()

@@ -52,6 +52,9 @@ COSIM_PNG = "cosim_success_fdr.png"
 MEDIA_DIR = "media"
 MOTION_DURATIONS_DIR = "motion_durations"  # measured t_exe files + index.csv
 RECONCILIATION_CSV = "reconciliation.csv"  # the FDR DES beside the co-simulation
+CAPACITY_CSV = "capacity.csv"  # a factory run: per point, p95 FDR time and deadline misses
+CAPACITY_LINE_CSV = "capacity_line.csv"  # the largest factory meeting the deadline
+CAPACITY_PNG = "capacity.png"
 
 # sensitivity (a scenario with a ``sensitivity:`` section)
 SENSITIVITY_CSV = "sensitivity.csv"

@@ -127,6 +127,39 @@ class TextDescriptionConfig(StrictModel):
     )
 
 
+class FactoryConfig(StrictModel):
+    """Many robot cells in one co-simulation (:mod:`gocfdr_des.cosim.factory`): each cell
+    its own MuJoCo world and UE, all on one uplink, one downlink and one edge GPU pool."""
+
+    cells: int = Field(ge=1, le=64, description="required; robot cells of the factory, 1 to 64")
+    tasks: list[str] = Field(
+        default_factory=list,
+        description="task of cell c: tasks[c mod len(tasks)] (empty: fdr.task in every cell)",
+    )
+    spacing_m: LengthM = Field(
+        10.0, alias="spacing", gt=0, description="pitch of the square grid the cells stand on"
+    )
+    height_difference_m: LengthM = Field(
+        6.5,
+        alias="height_difference",
+        ge=0,
+        description="access point above the UEs (TR 38.901 InF: h_BS 8 m, h_UT 1.5 m)",
+    )
+    deadline_s: DurationS = Field(
+        30.0, alias="deadline", gt=0, description="an FDR time past it is a deadline miss"
+    )
+
+    @field_validator("tasks")
+    @classmethod
+    def _known_tasks(cls, tasks: list[str]) -> list[str]:
+        from gocfdr_des.world.task.specs import TASK_NAMES
+
+        for task in tasks:
+            if task not in TASK_NAMES:
+                raise ValueError(f"unknown task {task[:60]!r} (known: {', '.join(TASK_NAMES)})")
+        return tasks
+
+
 class CosimConfig(StrictModel):
     """Run each FDR point as MuJoCo episodes on the SimPy clock: the faults drawn, the
     episodes, rendering and the twin's geometry."""
@@ -174,6 +207,9 @@ class CosimConfig(StrictModel):
         "the recovery model's round and the resume, as the real system; "
         "gocfdr_des/cosim/false_alarm_response.py) or count it only",
     )
+    factory: FactoryConfig | None = Field(
+        None, description="run every replication as a factory of many cells (none: one cell)"
+    )
 
     @model_serializer(mode="wrap")
     def _omit_unset_perception(
@@ -195,6 +231,8 @@ class CosimConfig(StrictModel):
             dumped.pop("false_alarms", None)
         if self.recovery_model is None:
             dumped.pop("recovery_model", None)
+        if self.factory is None:
+            dumped.pop("factory", None)
         return dumped
 
     @field_validator("recovery_model")

@@ -59,8 +59,11 @@ def tasks(scenario: Scenario, out_dir: Path | None) -> list[Task]:
     count = scenario.spec.replications.count
     found: list[Task] = []
     for point in scenario.points:
-        for first in range(0, count, EPISODES_PER_TASK):
-            stop = min(first + EPISODES_PER_TASK, count)
+        cosim = point.spec.cosim
+        # a factory replication is as many episodes as it has cells: one per task
+        per_task = 1 if cosim is not None and cosim.factory is not None else EPISODES_PER_TASK
+        for first in range(0, count, per_task):
+            stop = min(first + per_task, count)
             payload = CosimPayload(
                 point.index, point.spec, media, point.index in rendered, first, stop
             )
@@ -74,15 +77,21 @@ def result_tables(scenario: Scenario, rows: pd.DataFrame, points: pd.DataFrame) 
     episodes = rows[rows["kind"] == "cosim_episode"].dropna(axis=1, how="all")
     episodes = episodes.merge(points, on="point", how="left").reset_index(drop=True)
     stages = rows[rows["kind"] == "cosim_stage"].dropna(axis=1, how="all").reset_index(drop=True)
-    cosim = cosim_categories(episodes, stages)
-    return CosimRunResult(
-        {
-            "episodes": episodes,
-            "stages": stages,
-            "summary": cosim_summary(episodes, scenario.spec.statistics.confidence),
-            "reconciliation": reconcile(des_categories(scenario), cosim),
-        }
-    )
+    tables = {
+        "episodes": episodes,
+        "stages": stages,
+        "summary": cosim_summary(episodes, scenario.spec.statistics.confidence),
+    }
+    if not _factory(scenario):  # the DES has one cell per point: nothing to reconcile with
+        tables["reconciliation"] = reconcile(
+            des_categories(scenario), cosim_categories(episodes, stages)
+        )
+    return CosimRunResult(tables)
+
+
+def _factory(scenario: Scenario) -> bool:
+    cosim = scenario.spec.cosim
+    return cosim is not None and cosim.factory is not None
 
 
 def write(scenario: Scenario, result: CosimRunResult, out_dir: Path) -> None:
@@ -95,8 +104,10 @@ def write(scenario: Scenario, result: CosimRunResult, out_dir: Path) -> None:
     breakdown = cosim_breakdown(tables["summary"], sweep.points_table(scenario))
     runs.write_table(files.BREAKDOWN_CSV, breakdown)
     runs.write_json(files.THRESHOLDS_JSON, sweep.base_thresholds(scenario))
-    runs.write_table(files.RECONCILIATION_CSV, tables["reconciliation"])
-    if not has_variants(tables["episodes"]):  # a variant's motions have no file of their own
+    if "reconciliation" in tables:
+        runs.write_table(files.RECONCILIATION_CSV, tables["reconciliation"])
+    # a variant's motions have no file of their own; a factory's cells are not motion keys
+    if not has_variants(tables["episodes"]) and not _factory(scenario):
         samples = motion_samples(tables["episodes"], tables["stages"])
         write_motion_files(samples, runs.path(files.MOTION_DURATIONS_DIR), scenario.spec.name)
 

@@ -240,6 +240,33 @@ def _write_episode_media(recorder: Any, t: Any, media_dir: Path, fdr: Any, kind:
     write_media(recorder, events, media_dir, stem, f"{fdr.framework} | {fdr.task} | {kind}")
 
 
+def run_factory_rows(
+    spec: ScenarioSpec, replication: int, base: dict[str, Any]
+) -> list[dict[str, Any]]:
+    """One factory replication (``cosim.factory``): a row and stage rows per cell, with the
+    cell's index, task and UE distance (:mod:`gocfdr_des.cosim.factory`)."""
+    from gocfdr_des.cosim.factory import FactoryEpisode
+
+    assert spec.fdr is not None and spec.cosim is not None and spec.cosim.factory is not None
+    factory = FactoryEpisode(spec, replication)
+    results = factory.run()
+    serving = spec.fdr.serving
+    shared = {
+        "cells": spec.cosim.factory.cells,
+        "edge_gpus": serving.gpus,
+        "serving": serving.batching.mode,
+        "deadline_s": spec.cosim.factory.deadline_s,
+    }
+    rows: list[dict[str, Any]] = []
+    for cell, result in zip(factory.cells, results, strict=True):
+        cell_base = {**base, **shared, "task": cell.task, "cell": cell.index}
+        row = _episode_row(cell_base, replication, cell.episode.draws, result, rendered=False)
+        row.update(_component_columns(cell.episode, None), ue_distance_m=cell.distance_m)
+        rows.append(row)
+        rows.extend(_stage_rows(cell_base, replication, result.timeline))
+    return rows
+
+
 def simulate_cosim_point(payload: CosimPayload) -> pd.DataFrame:
     """The payload's episodes of one point (all of them by default); the episode settings
     and per-fault-kind plans are built once per task, from the validated scenario."""
@@ -255,14 +282,21 @@ def simulate_cosim_point(payload: CosimPayload) -> pd.DataFrame:
         "level": spec.cosim.level,
         "variant": fdr.variant,
     }
+    rows: list[dict[str, Any]] = []
+    if spec.cosim.factory is not None:
+        for replication in payload.replications:
+            rows.extend(run_factory_rows(spec, replication, base))
+        return _typed(pd.DataFrame(rows))
     config = EpisodeConfig.from_spec(spec)
     plans = {kind: framework_plan_for(spec, kind) for kind in spec.cosim.faults}
-    rows: list[dict[str, Any]] = []
     for replication in payload.replications:
         media = payload.media_dir if payload.render and replication == 0 else None
         row, stages = run_episode_row(spec, replication, base, media, config=config, plans=plans)
         rows.append(row)
         rows.extend(stages)
-    frame = pd.DataFrame(rows)
+    return _typed(pd.DataFrame(rows))
+
+
+def _typed(frame: pd.DataFrame) -> pd.DataFrame:
     floats = [c for c in EPISODE_FLOAT_COLUMNS if c in frame.columns]
     return frame.astype(dict.fromkeys(floats, "float64"))

@@ -272,6 +272,7 @@ def write_cosim_reports(out_dir: str | Path) -> Path:
     sections += _reconciliation_sections(runs)
     if "twin_disagreements" in episodes.columns:
         sections += ["## Digital twin from contours\n", twin_comparison_line(episodes)]
+    sections += _capacity_sections(runs, episodes)
     sections += _failure_sections(episodes) + _media_sections(media)
     sections.append(
         "Wall-clock figures (the real-time factor of the co-simulation) are measurements of "
@@ -280,6 +281,31 @@ def write_cosim_reports(out_dir: str | Path) -> Path:
     sections.append(environment_section(manifest))
     runs.write_text(files.REPORT_MD, "\n".join(s for s in sections if s))  # "" = no section
     return runs.path(files.REPORT_MD)
+
+
+def _capacity_sections(runs: store.RunStore, episodes: pd.DataFrame) -> list:
+    """A factory run (one row per cell): the capacity table, line and figure, per cell."""
+    if "cell" not in episodes.columns:
+        return []
+    from gocfdr_des.studies.cosim.capacity import (
+        capacity_figure,
+        capacity_line,
+        capacity_markdown,
+        capacity_table,
+        cell_markdown,
+    )
+
+    table = capacity_table(episodes)
+    line = capacity_line(table)
+    runs.write_table(files.CAPACITY_CSV, table)
+    runs.write_table(files.CAPACITY_LINE_CSV, line)
+    capacity_figure(table, line, runs.path(files.CAPACITY_PNG))
+    return [
+        "## Factory capacity\n",
+        capacity_markdown(table, line),
+        f"![capacity]({files.CAPACITY_PNG})\n",
+        cell_markdown(episodes),
+    ]
 
 
 def _success_sections(
