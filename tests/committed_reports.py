@@ -37,10 +37,14 @@ LONG_RUNS = {p for p in shipped_scenarios() if p.read_text().startswith("# long 
 Makefile's LONG_SCENARIOS, by the same first line): checked on their first task only,
 every variant of it."""
 
+FACTORY = {p for p in shipped_scenarios() if p.read_text().startswith("# factory run:")}
+"""The factory capacity study (make factory; copied by make reports): checked on one
+factory size, bandwidth and GPU count (every framework) by test_catalogue_factory.py."""
+
 COSIM = {
     p
     for p in shipped_scenarios()
-    if "\ncosim:" in p.read_text() and p not in LONG_RUNS and p not in MODEL_IN_LOOP
+    if "\ncosim:" in p.read_text() and p not in LONG_RUNS | MODEL_IN_LOOP | FACTORY
 }
 """The co-simulation scenarios that `make reports` reruns (checked by
 tests/scenarios/test_catalogue_cosim.py; the long runs by test_catalogue_long_runs.py):
@@ -151,6 +155,40 @@ def check_reproduces(path, tmp_path) -> None:
         expected = expected[expected["task"].isin(set(fresh["task"]))]
     assert len(fresh) > 0
     _assert_reproduced(kind, fresh, expected, exact=_made_here(committed))
+
+
+#: the factory points the catalogue reruns (one replication): 4 cells, 5 MHz, 4 GPUs
+FACTORY_CAP = [
+    "replications.count=1",
+    "sweep.grid.cosim.factory.cells=[4]",
+    "sweep.grid.fdr.serving.gpus=[4]",
+    "sweep.grid.channel.uplink.bandwidth=[5 MHz]",
+]
+
+
+def check_factory_reproduces(path, tmp_path) -> None:
+    """The factory study's 4-cell points at 5 MHz on 4 GPUs, replication 0, run here,
+    reproduce their committed rows (every cell of every framework)."""
+    out = tmp_path / "run"
+    run(load_scenario(path, FACTORY_CAP), out, progress=False, workers=2)
+    assert (out / "report.md").is_file() and (out / "capacity.png").is_file()
+    committed = REPO / "reports" / path.parent.name / path.stem
+    fresh = _first_replications(_read(out / "cosim_episodes.csv"), 1)
+    expected = _read(committed / "cosim_episodes.csv")
+    chosen = (
+        (expected["cells"] == 4)
+        & (expected["edge_gpus"] == 4)
+        & (expected["bandwidth_hz"] == 5e6)
+        & (expected["replication"] == 0)
+    )
+    expected = _first_replications(expected[chosen], 1)
+    # the capped sweep numbers its points afresh: compare them by framework
+    numbers = dict(zip(expected["framework"], expected["point"], strict=False))
+    fresh = fresh.assign(point=fresh["framework"].map(numbers))
+    fresh = _first_replications(fresh[expected.columns.intersection(fresh.columns)], 1)
+    expected = expected[fresh.columns]
+    assert len(fresh) == len(expected) == 12  # 3 frameworks x 4 cells
+    _assert_reproduced("cosim", fresh, expected, exact=_made_here(committed))
 
 
 def _check_sensitivity(scenario, path) -> None:

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Iterator, Sequence
 
-from gocfdr_des.bench import cell, cosim, pipeline, sweep
+from gocfdr_des.bench import cell, cosim, factory, pipeline, sweep
 from gocfdr_des.scenario.shipped import shipped_scenario
 
 SWEEP_OVERRIDES = sweep.SWEEP_OVERRIDES
@@ -23,6 +23,9 @@ def _benchmarks(simulated_s: float, repeats: int, sweep_runs: int) -> dict[str, 
         ),
         "cosim": lambda: cosim.cosim_benchmark(shipped_scenario("paper/cosim_task_level.yaml")),
         "twin": cosim.twin_benchmark,
+        "factory": lambda: factory.factory_benchmark(
+            shipped_scenario("paper/factory_capacity.yaml")
+        ),
         "large": lambda: cell.large_sweep_benchmark(shipped_scenario("bench/fading_100x1000.yaml")),
         "slm": _slm_benchmark,
         "perception": _perception_benchmark,
@@ -48,7 +51,17 @@ MAX_REPEATS = 100
 MAX_SWEEP_RUNS = 1000
 """Sweep runs of the sweep benchmark."""
 
-BENCHMARK_NAMES = ("pipeline", "cell", "sweep", "cosim", "twin", "large", "slm", "perception")
+BENCHMARK_NAMES = (
+    "pipeline",
+    "cell",
+    "sweep",
+    "cosim",
+    "twin",
+    "factory",
+    "large",
+    "slm",
+    "perception",
+)
 """What ``--only`` accepts; ``large`` (minutes) runs only with ``--large`` or ``--only``,
 ``slm`` (the recovery SLM's LoRA steps/s and tokens/s) only with ``--slm`` or ``--only``,
 ``perception`` (the perception pipeline's stage times, renders frames) only with ``--only``."""

@@ -247,7 +247,7 @@ def _add_model_parsers(sub: Any) -> None:
         "--only",
         nargs="+",
         metavar="NAME",
-        help="run only these benchmarks: pipeline, cell, sweep, cosim, twin, large, slm, "
+        help="run only these benchmarks: pipeline, cell, sweep, cosim, twin, factory, large, slm, "
         "perception",
     )
     p.add_argument(

@@ -321,7 +321,7 @@ class CosimEpisode:
         costs in the UE pipeline); the scene graph is the capture's, so no detection time is
         taken from the physics event itself."""
         runner = self.runner
-        if runner.finished:  # a factory's finished cell: its robot holds, nothing to find
+        if runner.finished and self.cell is not None:  # a factory's finished cell: it holds
             return []
         if self.measured:  # the measured noise of the frames' state: fault-free until the fault
             event = self._fault_event()

@@ -220,22 +220,28 @@ def _run_serial(pending: Sequence[tuple[int, Task]], fn: PointFn) -> Completed:
         yield position, fn(task.payload)
 
 
-def local_pool(max_workers: int) -> ProcessPoolExecutor:
+def local_pool(max_workers: int, tasks_per_worker: int | None = None) -> ProcessPoolExecutor:
     """A process pool as the sweeps use it: workers started by forkserver (or spawn) from a
     server that has imported the simulator, each ending when the process that started the
-    run dies. Callers stop it with :func:`terminate_workers` on an error or interrupt."""
+    run dies (or after ``tasks_per_worker`` tasks, when given: a fresh worker then returns
+    what a task's native libraries kept). Callers stop it with :func:`terminate_workers` on
+    an error or interrupt."""
     return ProcessPoolExecutor(
         max_workers=max_workers,
         mp_context=_mp_context(),
         initializer=_exit_when_parent_dies,
         initargs=(os.getpid(),),
+        max_tasks_per_child=tasks_per_worker,
     )
 
 
 def _run_processes(
-    pending: Sequence[tuple[int, Task]], fn: PointFn, workers: int | None
+    pending: Sequence[tuple[int, Task]],
+    fn: PointFn,
+    workers: int | None,
+    tasks_per_worker: int | None = None,
 ) -> Completed:
-    pool = local_pool(min(workers or default_workers(), len(pending)))
+    pool = local_pool(min(workers or default_workers(), len(pending)), tasks_per_worker)
     try:
         with main_script_hidden():
             futures: dict[Future[pd.DataFrame], int] = {
@@ -338,6 +344,7 @@ def run_tasks(
     progress: bool = True,
     desc: str = "sweep",
     unit: str = "point",
+    tasks_per_worker: int | None = None,
 ) -> list[pd.DataFrame]:
     """Run ``fn(task.payload)`` for every task and return the frames in task order.
 
@@ -347,6 +354,7 @@ def run_tasks(
     connected to ``dask_address``; no address starts a local Dask cluster). With a
     ``store``, each point is written as soon as it completes, before the next result is
     awaited; with ``resume`` too, points already in the store are read back instead of run.
+    ``tasks_per_worker`` replaces a pool worker after that many tasks (None: never).
     If ``fn`` raises, pending tasks are cancelled and the error propagates; points finished
     before it stay stored. Raises :class:`ScenarioError` for bad options or keys.
     """
@@ -380,7 +388,9 @@ def run_tasks(
     with bar:
         if pending:
             with closing(
-                _completed(pending, fn, executor, workers, dask_address, dask_client)
+                _completed(
+                    pending, fn, executor, workers, dask_address, dask_client, tasks_per_worker
+                )
             ) as it:
                 for position, frame in it:
                     if store is not None:
@@ -408,10 +418,11 @@ def _completed(
     workers: int | None,
     dask_address: str | None,
     dask_client: Client | None,
+    tasks_per_worker: int | None = None,
 ) -> Completed:
     """(position, frame) pairs of the pending tasks, in completion order."""
     if executor == "serial":
         return _run_serial(pending, fn)
     if executor == "processes":
-        return _run_processes(pending, fn, workers)
+        return _run_processes(pending, fn, workers, tasks_per_worker)
     return _run_dask(pending, fn, dask_address, dask_client)

@@ -112,6 +112,18 @@ def write(scenario: Scenario, result: CosimRunResult, out_dir: Path) -> None:
         write_motion_files(samples, runs.path(files.MOTION_DURATIONS_DIR), scenario.spec.name)
 
 
+FACTORY_TASKS_PER_WORKER = 2
+"""Factory replications per pool worker before a fresh one. The renderers of many cells'
+worlds (the textual baseline's description camera, one GL context per cell) leave native
+memory behind that a live worker never returns: about 75 MB per context on this machine's
+Mesa, so a worker that ran a dozen 16-cell factories held 13 GB. A fresh worker every two
+tasks bounds it."""
+
+
+def _tasks_per_worker(scenario: Scenario) -> int | None:
+    return FACTORY_TASKS_PER_WORKER if _factory(scenario) else None
+
+
 KIND = StudyKind(
     name="cosim",
     section="cosim",
@@ -121,4 +133,5 @@ KIND = StudyKind(
     write=write,
     report=write_cosim_reports,
     task_unit="task",  # of EPISODES_PER_TASK episodes
+    tasks_per_worker=_tasks_per_worker,
 )
