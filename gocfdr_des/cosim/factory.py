@@ -22,6 +22,7 @@ cell is done or the horizon is reached.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import simpy
@@ -29,6 +30,7 @@ import simpy
 from gocfdr_des.cosim.episode_config import EpisodeConfig
 from gocfdr_des.cosim.episode_draws import episode_draws, framework_plan_for
 from gocfdr_des.cosim.episode_timeline import CosimResult
+from gocfdr_des.cosim.physics_recovery import PhysicsRecovery
 from gocfdr_des.cosim.shared_cell import SharedCell
 from gocfdr_des.cosim.simpy_episode import CosimEpisode
 from gocfdr_des.errors import ScenarioError
@@ -90,17 +92,23 @@ class FactoryCell:
     episode: CosimEpisode
 
 
+StrategyFor = Callable[[ScenarioSpec, str], Callable[[CosimEpisode], PhysicsRecovery] | None]
+"""A cell's recovery strategy factory from its scenario and fault kind (the study passes
+:func:`gocfdr_des.slm.registry.model_strategy`: a language model in the loop where the
+scenario puts one; None: the physics planners)."""
+
+
 class FactoryEpisode:
     """Replication ``replication`` of a factory scenario (``cosim.factory``)."""
 
-    def __init__(self, spec: ScenarioSpec, replication: int):
+    def __init__(
+        self, spec: ScenarioSpec, replication: int, strategy_for: StrategyFor | None = None
+    ):
         cosim, fdr = spec.cosim, spec.fdr
         assert cosim is not None and fdr is not None
         factory = cosim.factory
         if factory is None:
             raise ScenarioError("a factory co-simulation needs cosim.factory", path="cosim")
-        from gocfdr_des.slm.registry import model_strategy
-
         self.spec, self.horizon_s = spec, cosim.horizon_s
         self.env = simpy.Environment()
         distances = cell_distances_m(factory)
@@ -126,7 +134,7 @@ class FactoryEpisode:
                 config,
                 plan,  # type: ignore[arg-type]
                 draws,
-                strategy=model_strategy(task_spec, kind),
+                strategy=strategy_for(task_spec, kind) if strategy_for is not None else None,
                 cell=SharedCell(self.env, self.network, c),
             )
             self.cells.append(FactoryCell(c, task, distance_m, episode))

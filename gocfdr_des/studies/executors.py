@@ -220,18 +220,15 @@ def _run_serial(pending: Sequence[tuple[int, Task]], fn: PointFn) -> Completed:
         yield position, fn(task.payload)
 
 
-def local_pool(max_workers: int, tasks_per_worker: int | None = None) -> ProcessPoolExecutor:
+def local_pool(max_workers: int) -> ProcessPoolExecutor:
     """A process pool as the sweeps use it: workers started by forkserver (or spawn) from a
     server that has imported the simulator, each ending when the process that started the
-    run dies (or after ``tasks_per_worker`` tasks, when given: a fresh worker then returns
-    what a task's native libraries kept). Callers stop it with :func:`terminate_workers` on
-    an error or interrupt."""
+    run dies. Callers stop it with :func:`terminate_workers` on an error or interrupt."""
     return ProcessPoolExecutor(
         max_workers=max_workers,
         mp_context=_mp_context(),
         initializer=_exit_when_parent_dies,
         initargs=(os.getpid(),),
-        max_tasks_per_child=tasks_per_worker,
     )
 
 
@@ -241,7 +238,17 @@ def _run_processes(
     workers: int | None,
     tasks_per_worker: int | None = None,
 ) -> Completed:
-    pool = local_pool(min(workers or default_workers(), len(pending)), tasks_per_worker)
+    """The pending tasks on one pool; with ``tasks_per_worker``, on a fresh pool for each
+    ``workers x tasks_per_worker`` of them (the executor's own ``max_tasks_per_child`` can
+    hang on Python 3.11 when a worker exits)."""
+    count = min(workers or default_workers(), len(pending))
+    size = len(pending) if tasks_per_worker is None else count * tasks_per_worker
+    for first in range(0, len(pending), size):
+        yield from _run_pool(pending[first : first + size], fn, count)
+
+
+def _run_pool(pending: Sequence[tuple[int, Task]], fn: PointFn, workers: int) -> Completed:
+    pool = local_pool(min(workers, len(pending)))
     try:
         with main_script_hidden():
             futures: dict[Future[pd.DataFrame], int] = {
@@ -354,7 +361,8 @@ def run_tasks(
     connected to ``dask_address``; no address starts a local Dask cluster). With a
     ``store``, each point is written as soon as it completes, before the next result is
     awaited; with ``resume`` too, points already in the store are read back instead of run.
-    ``tasks_per_worker`` replaces a pool worker after that many tasks (None: never).
+    ``tasks_per_worker`` gives the pool fresh workers after that many tasks each (None:
+    the same workers for the whole run).
     If ``fn`` raises, pending tasks are cancelled and the error propagates; points finished
     before it stay stored. Raises :class:`ScenarioError` for bad options or keys.
     """

@@ -158,6 +158,14 @@ def test_serial_and_processes_give_identical_frames_in_task_order(tmp_path: Path
         )
 
 
+def test_fresh_workers_every_few_tasks_give_the_same_frames() -> None:
+    tasks = make_tasks(5)
+    got = run_tasks(
+        tasks, slow_first, executor="processes", workers=2, tasks_per_worker=1, progress=False
+    )
+    assert_frames_equal(got, expected_frames(tasks))
+
+
 def test_without_store_and_empty_sweep() -> None:
     tasks = make_tasks(3)
     assert_frames_equal(

@@ -246,9 +246,10 @@ def run_factory_rows(
     """One factory replication (``cosim.factory``): a row and stage rows per cell, with the
     cell's index, task and UE distance (:mod:`gocfdr_des.cosim.factory`)."""
     from gocfdr_des.cosim.factory import FactoryEpisode
+    from gocfdr_des.slm.registry import model_strategy
 
     assert spec.fdr is not None and spec.cosim is not None and spec.cosim.factory is not None
-    factory = FactoryEpisode(spec, replication)
+    factory = FactoryEpisode(spec, replication, model_strategy)
     results = factory.run()
     serving = spec.fdr.serving
     shared = {
