@@ -117,6 +117,12 @@ class BatchingConfig(StrictModel):
     token_budget: int = Field(8192, ge=1, description="tokens per engine step")
     max_running: int = Field(256, ge=1, description="requests decoding at once")
     chunked_prefill: bool = Field(True, description="prompt chunks ride along the decodes")
+    replicas: int | None = Field(
+        None,
+        ge=1,
+        description="engines per model, each on its own tensor-parallel group with its own "
+        "weights (none: as many groups as the edge GPUs hold, gpus // tp)",
+    )
     per_request: float | Literal["fitted"] = Field(
         "fitted",
         description="step cost per extra request in the batch, s; 'fitted': the stack's fit "

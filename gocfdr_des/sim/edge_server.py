@@ -15,9 +15,9 @@ A request ends at the end of the step that gives its last token, plus the stack'
 overhead. A request's images cost their encoder once and their cross-attention K/V per
 decode step (:func:`~gocfdr_des.compute.batching.image_prefill_s`). Requests with measured
 latencies, and API-served ones, are served as in ``exclusive`` (no roofline to batch them
-on). One engine per model: with ``tp`` smaller than the pool, ``exclusive`` can run
-several requests of a model side by side on different GPUs, an engine runs them in one
-batch on one tensor-parallel group (no data-parallel replicas).
+on). A model has ``replicas`` engines (data-parallel; default: one per tensor-parallel
+group the pool holds, ``gpus // tp``), each its own weights on its own group; a request
+goes to the replica with the fewest requests (ties: the first).
 """
 
 from __future__ import annotations
@@ -45,6 +45,7 @@ class ServingMode:
     continuous: bool = False
     scheduler: SchedulerConfig = field(default_factory=SchedulerConfig)
     per_request_s: float = 0.0
+    replicas: int | None = None  # engines per model (None: gpus // tp)
 
     @classmethod
     def from_config(cls, batching, stack: str | None) -> ServingMode:
@@ -61,6 +62,7 @@ class ServingMode:
             True,
             SchedulerConfig(batching.token_budget, batching.max_running, batching.chunked_prefill),
             float(per_request),
+            batching.replicas,
         )
 
 
@@ -138,7 +140,7 @@ class EdgeServer:
     def __init__(self, env: simpy.Environment, pool: GpuPool, mode: ServingMode | None = None):
         self.env, self.pool = env, pool
         self.mode = mode or ServingMode()
-        self.engines: dict[str, _ModelEngine] = {}
+        self.engines: dict[str, list[_ModelEngine]] = {}
 
     def batches(self, cost: CallCost) -> bool:
         """Whether ``cost``'s request is stepped by its model's engine."""
@@ -170,17 +172,26 @@ class EdgeServer:
         self, cost: CallCost, priority: int
     ) -> Generator[simpy.Event, object, tuple[float, float]]:
         name = cost.call.model
-        engine = self.engines.get(name)
-        if engine is None:
-            engine = self.engines[name] = _ModelEngine(self.env, self.pool, cost, self.mode)
+        replicas = self.engines.get(name)
+        if replicas is None:
+            count = self.mode.replicas or max(1, self.pool.capacity // cost.gpus)
+            replicas = self.engines[name] = [
+                _ModelEngine(self.env, self.pool, cost, self.mode) for _ in range(count)
+            ]
+        engine = min(replicas, key=lambda e: len(e.engine.waiting) + len(e.engine.running))
         request_s = self.env.now
         ticket = engine.submit(cost, priority)
         yield ticket.done
         return request_s, ticket.start_s if ticket.start_s is not None else request_s
 
     def mean_batch(self) -> dict[str, float]:
-        """Each engine's mean requests per step so far."""
-        return {n: e.batch_sum / e.steps for n, e in self.engines.items() if e.steps}
+        """Each model's mean requests per engine step so far (over its replicas)."""
+        out = {}
+        for name, replicas in self.engines.items():
+            steps = sum(e.steps for e in replicas)
+            if steps:
+                out[name] = sum(e.batch_sum for e in replicas) / steps
+        return out
 
 
 class _Pipeline(Protocol):

@@ -69,7 +69,7 @@ def test_continuous_batching_reads_the_weights_once_for_concurrent_requests() ->
     (alone,), _ = _serve(cost, 1, CONTINUOUS)
     ends, server = _serve(cost, 8, CONTINUOUS)
     assert alone <= max(ends) < 2.0 * alone
-    assert server.mean_batch()[cost.call.model] > 6
+    assert server.mean_batch()[cost.call.model] > 6  # one replica: 90B on all four GPUs
 
 
 def test_api_and_measured_requests_are_not_batched() -> None:
@@ -93,3 +93,48 @@ def test_the_batching_section_rejects_bad_values() -> None:
         ).per_request_s
         == 2e-5
     )
+
+
+def _fdr_summary(tmp_path, mode: str):
+    import pandas as pd
+
+    from gocfdr_des import run
+
+    overrides = [
+        "sweep.grid.fdr.framework=[textual_constraint]",
+        "sweep.grid.fdr.task=[workpiece_sorting]",
+        "sweep.grid.fdr.fault=[object_drop]",
+        "replications.count=4",
+        f"fdr.serving.batching.mode={mode}",
+    ]
+    out = tmp_path / mode
+    run(
+        load_scenario(REPO / "scenarios/paper/fdr_frameworks.yaml", overrides),
+        out,
+        progress=False,
+        executor="serial",
+    )
+    return pd.read_csv(out / "fdr_summary.csv").iloc[0]
+
+
+def test_continuous_batching_lets_checks_and_recoveries_share_the_vlm(tmp_path) -> None:
+    """The textual baseline's per-check VLM request and its constraint writing use one 90B
+    model on all four GPUs: exclusive, a recovery round queues behind them (about 2 s per
+    fault); batched, it joins their engine steps (measured 0.03 s)."""
+    exclusive = _fdr_summary(tmp_path, "exclusive")
+    continuous = _fdr_summary(tmp_path, "continuous")
+    assert exclusive["queueing_mean_s"] > 1.0
+    assert continuous["queueing_mean_s"] < 0.25 * exclusive["queueing_mean_s"]
+    assert continuous["fdr_mean_s"] < exclusive["fdr_mean_s"]
+
+
+def test_requests_spread_over_the_replicas_the_pool_holds() -> None:
+    """A 1B model on one GPU has four replicas on four GPUs: eight concurrent requests run
+    two per replica, side by side."""
+    cost = _round("goc")
+    assert cost.gpus == 1
+    ends, server = _serve(cost, 8, CONTINUOUS)
+    assert len(server.engines[cost.call.model]) == 4
+    assert server.mean_batch()[cost.call.model] == pytest.approx(2.0)
+    (alone,), _ = _serve(cost, 1, CONTINUOUS)
+    assert max(ends) < 1.1 * alone
