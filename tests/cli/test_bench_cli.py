@@ -24,7 +24,7 @@ def test_unknown_benchmark_and_bad_run_count_exit_2_naming_them(capsys) -> None:
 
 def test_the_suite_knows_every_name_the_cli_offers() -> None:
     assert set(BENCHMARK_NAMES) == {
-        "pipeline", "cell", "sweep", "cosim", "twin", "large", "slm", "perception",
+        "pipeline", "cell", "sweep", "cosim", "twin", "factory", "large", "slm", "perception",
     }  # fmt: skip
     try:
         list(iter_benchmarks(20.0, 1, False, only=["nope"]))

@@ -85,29 +85,53 @@ def capacity_line(table: pd.DataFrame) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
+def _style(table: pd.DataFrame) -> dict[tuple, dict]:
+    """One colour per framework, one line style per GPU count and serving mode."""
+    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    frameworks = sorted(table["framework"].unique())
+    variants = sorted(
+        {(s, int(g)) for s, g in zip(table["serving"], table["edge_gpus"], strict=True)}
+    )
+    styles = ["-", "--", ":", "-."]
+    return {
+        (f, s, g): {
+            "color": colours[frameworks.index(f) % len(colours)],
+            "ls": styles[variants.index((s, g)) % len(styles)],
+            "label": f"{f}, {g} GPUs, {s}",
+        }
+        for f in frameworks
+        for s, g in variants
+    }
+
+
 def capacity_figure(table: pd.DataFrame, line: pd.DataFrame, path: Path) -> None:
-    """p95 FDR time against cells (one panel per bandwidth) and the capacity line."""
+    """p95 FDR time against cells (one panel per bandwidth; 'x' at the top: never
+    recovered) and the capacity line, one colour per framework, a line style per GPUs."""
     bandwidths = sorted(table["bandwidth_hz"].unique())
-    fig, axes = plt.subplots(1, len(bandwidths) + 1, figsize=(4.2 * (len(bandwidths) + 1), 3.6))
-    series = table.groupby(["framework", "serving", "edge_gpus"], sort=True)
+    style = _style(table)
+    keys = ["framework", "serving", "edge_gpus"]
+    fig, axes = plt.subplots(1, len(bandwidths) + 1, figsize=(4.2 * (len(bandwidths) + 1), 3.8))
+    finite = table["fdr_p95_s"].replace(math.inf, np.nan)
+    top_s = 1.5 * float(np.nanmax(finite)) if finite.notna().any() else 1.0
     for ax, bandwidth in zip(axes[:-1], bandwidths, strict=False):
-        for (framework, serving, gpus), part in series:
-            part = part[part["bandwidth_hz"] == bandwidth].sort_values("cells")
-            finite = part["fdr_p95_s"].replace(math.inf, np.nan)
-            ax.plot(part["cells"], finite, marker="o", label=f"{framework}, {gpus} GPUs, {serving}")
+        for key, part in table[table["bandwidth_hz"] == bandwidth].groupby(keys, sort=True):
+            part = part.sort_values("cells")
+            look = style[(key[0], key[1], int(key[2]))]
+            p95 = part["fdr_p95_s"]
+            ax.plot(part["cells"], p95.replace(math.inf, np.nan), marker="o", **look)
+            never = part[np.isinf(p95)]
+            ax.plot(never["cells"], [top_s] * len(never), "x", color=look["color"], ms=8)
         ax.axhline(float(table["deadline_s"].iloc[0]), color="k", ls="--", lw=0.8)
         ax.set(title=f"uplink {bandwidth / 1e6:g} MHz", xlabel="cells", ylabel="p95 FDR time (s)")
         ax.set_yscale("log")
     ax = axes[-1]
-    for (framework, serving, gpus), part in line.groupby(
-        ["framework", "serving", "edge_gpus"], sort=True
-    ):
+    for key, part in line.groupby(keys, sort=True):
         part = part.sort_values("bandwidth_hz")
-        ax.plot(part["bandwidth_hz"] / 1e6, part["capacity_cells"], marker="s", label=framework)
-        del serving, gpus
+        look = style[(key[0], key[1], int(key[2]))]
+        ax.plot(part["bandwidth_hz"] / 1e6, part["capacity_cells"], marker="s", **look)
     ax.set(title="capacity (p95 FDR within deadline)", xlabel="uplink (MHz)", ylabel="cells")
     ax.set_xscale("log")
-    axes[0].legend(fontsize=6)
+    ax.legend(fontsize=6)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
