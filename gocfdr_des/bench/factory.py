@@ -5,7 +5,9 @@ the same cells (same tasks, initial states, faults and streams) run alone, one e
 and one network each, side by side in this process. The target is on the ratio of the
 factory's wall time to the alone runs' summed wall time: what one shared clock, shared
 links and a shared edge cost beyond the cells' own physics. Model build is included on
-both sides (one world per cell either way).
+both sides (one world per cell either way); a 3-cell factory runs first, so that the
+scenes' compiles and the framework's cost tables are made before either side is timed,
+and the two sides then alternate, best of ``repeats`` each.
 """
 
 from __future__ import annotations
@@ -47,23 +49,35 @@ def _alone_s(spec, replication: int) -> tuple[float, float]:
     return wall_s, sim_s
 
 
-def factory_benchmark(scenario: Path, cells: int = 16, replication: int = 0) -> str:
-    """The ``cells``-cell GoC factory against its cells alone, one core."""
+def _factory_s(spec, replication: int) -> tuple[float, float]:
+    """The factory on one clock: wall time and summed simulated time of its cells."""
     from gocfdr_des.cosim.factory import FactoryEpisode
 
-    overrides = [f"cosim.factory.cells={cells}", "fdr.framework=goc"]
-    spec = load_scenario(scenario, overrides).spec
+    start = time.perf_counter()
+    results = FactoryEpisode(spec, replication).run()
+    return time.perf_counter() - start, sum(r.sim_time_s for r in results)
+
+
+def factory_benchmark(
+    scenario: Path, cells: int = 16, replication: int = 0, repeats: int = 2
+) -> str:
+    """The ``cells``-cell GoC factory against its cells alone, one core."""
+    overrides = ["fdr.framework=goc"]
+    spec = load_scenario(scenario, [f"cosim.factory.cells={cells}", *overrides]).spec
+    warm = load_scenario(scenario, [f"cosim.factory.cells={min(cells, 3)}", *overrides]).spec
+    coupled, alone = [], []
     with _one_core() as pinned:
-        start = time.perf_counter()
-        results = FactoryEpisode(spec, replication).run()
-        coupled_s = time.perf_counter() - start
-        alone_s, alone_sim_s = _alone_s(spec, replication)
+        _factory_s(warm, replication)  # compiles and cost tables, untimed
+        for _ in range(repeats):
+            coupled.append(_factory_s(spec, replication))
+            alone.append(_alone_s(spec, replication))
+    (coupled_s, coupled_sim_s), (alone_s, alone_sim_s) = min(coupled), min(alone)
     ratio = coupled_s / alone_s
-    coupled_sim_s = sum(r.sim_time_s for r in results)
     return "\n".join(
         [
             f"benchmark: factory of {cells} GoC cells on one clock against the same cells alone "
-            f"({pinned}, replication {replication}, model build included)",
+            f"({pinned}, replication {replication}, model build included, best of {repeats} "
+            "alternating runs after an untimed 3-cell factory)",
             f"factory: {coupled_s:.1f} s wall for {coupled_sim_s:.0f} cell-seconds simulated "
             f"({coupled_sim_s / coupled_s:.1f}x real time per core); alone: {alone_s:.1f} s for "
             f"{alone_sim_s:.0f} cell-seconds ({alone_sim_s / alone_s:.1f}x)",
