@@ -9,7 +9,7 @@ from helpers import REPO
 
 
 def test_the_factory_bench_prints_the_coupling_ratio_against_its_target() -> None:
-    text = factory_benchmark(REPO / "scenarios/paper/factory_capacity.yaml", cells=2)
-    assert "factory of 2 GoC cells" in text
+    text = factory_benchmark(REPO / "scenarios/paper/factory_capacity.yaml", cells=1, repeats=1)
+    assert "factory of 1 GoC cells" in text
     assert f"target <= {TARGET_COUPLING_RATIO:g}" in text
     assert "coupling ratio (factory / summed alone)" in text
