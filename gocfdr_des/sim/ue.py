@@ -89,6 +89,7 @@ class UEPipeline:
             "edge_cpu": simpy.Resource(env, capacity=1 << 20),  # cheap checks: no contention
         }
         self.server = server  # language-model steps go through it when it batches them
+        self._batching = server is not None and server.mode.continuous
         self.detection_probability = detection_probability
         self.detection_rng = detection_rng
         self.on_verdict = on_verdict
@@ -381,7 +382,7 @@ class UEPipeline:
                 yield from self._transfer(frame, steps[0], keep)
                 continue
             location = first.location
-            if location == "edge" and batches_group(self.server, step_items):
+            if self._batching and location == "edge" and batches_group(self.server, step_items):
                 priority = 0 if (self.edge_priority and frame.claims_motion_fault) else 1
                 yield from serve_group(self, frame, step_items, keep, priority)
                 continue
