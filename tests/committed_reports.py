@@ -157,9 +157,12 @@ def check_reproduces(path, tmp_path) -> None:
     _assert_reproduced(kind, fresh, expected, exact=_made_here(committed))
 
 
-#: the factory points the catalogue reruns (one replication): 4 cells, 5 MHz, 4 GPUs
+#: the factory points the catalogue reruns (one replication): 4 cells, 5 MHz, 4 GPUs, GoC
+#: and the spatial baseline (the textual one's factories render and segment a frame per
+#: description: tests/cosim/test_factory.py runs it)
 FACTORY_CAP = [
     "replications.count=1",
+    "sweep.grid.fdr.framework=[goc, spatial_constraint]",
     "sweep.grid.cosim.factory.cells=[4]",
     "sweep.grid.fdr.serving.gpus=[4]",
     "sweep.grid.channel.uplink.bandwidth=[5 MHz]",
@@ -167,10 +170,10 @@ FACTORY_CAP = [
 
 
 def check_factory_reproduces(path, tmp_path) -> None:
-    """The factory study's 4-cell points at 5 MHz on 4 GPUs, replication 0, run here,
-    reproduce their committed rows (every cell of every framework)."""
+    """The factory study's 4-cell points at 5 MHz on 4 GPUs (GoC and the spatial baseline),
+    replication 0, run here, reproduce their committed rows (every cell)."""
     out = tmp_path / "run"
-    run(load_scenario(path, FACTORY_CAP), out, progress=False, workers=2)
+    run(load_scenario(path, FACTORY_CAP), out, progress=False, executor="serial")
     assert (out / "report.md").is_file() and (out / "capacity.png").is_file()
     committed = REPO / "reports" / path.parent.name / path.stem
     fresh = _first_replications(_read(out / "cosim_episodes.csv"), 1)
@@ -187,7 +190,8 @@ def check_factory_reproduces(path, tmp_path) -> None:
     fresh = fresh.assign(point=fresh["framework"].map(numbers))
     fresh = _first_replications(fresh[expected.columns.intersection(fresh.columns)], 1)
     expected = expected[fresh.columns]
-    assert len(fresh) == len(expected) == 12  # 3 frameworks x 4 cells
+    expected = expected[expected["framework"].isin(set(fresh["framework"]))]
+    assert len(fresh) == len(expected) == 8  # 2 frameworks x 4 cells
     _assert_reproduced("cosim", fresh, expected, exact=_made_here(committed))
 
 

@@ -72,9 +72,9 @@ def in_loop_engine() -> str:
 
 
 @cache
-def _loaded(adapter: str, constrained: bool, engine_name: str):
-    from gocfdr_des.slm.decoding import SchemaConstraint
-
+def in_loop_student(adapter: str, engine_name: str) -> Any:
+    """The adapter's model on ``engine_name``, loaded once per process (the in-loop runs and
+    the adapter's checks share it)."""
     threads = int(os.environ.get(THREADS_ENV) or 1)
     # one model per worker process: the loaders' progress bars (transformers' and the GGUF
     # reader's own tqdm) would interleave with the run's progress line; errors still raise
@@ -82,11 +82,17 @@ def _loaded(adapter: str, constrained: bool, engine_name: str):
         if engine_name == "llama-cpp":
             from gocfdr_des.slm.llama_engine import load_llama_student
 
-            engine: Any = load_llama_student(Path(adapter), threads)
-        else:
-            from gocfdr_des.slm.ct2_engine import load_ct2_student
+            return load_llama_student(Path(adapter), threads)
+        from gocfdr_des.slm.ct2_engine import load_ct2_student
 
-            engine = load_ct2_student(Path(adapter), IN_LOOP_COMPUTE_TYPE, threads)
+        return load_ct2_student(Path(adapter), IN_LOOP_COMPUTE_TYPE, threads)
+
+
+@cache
+def _loaded(adapter: str, constrained: bool, engine_name: str):
+    from gocfdr_des.slm.decoding import SchemaConstraint
+
+    engine = in_loop_student(adapter, engine_name)
     constraint = (
         SchemaConstraint(engine.tokenizer, vocab_size=engine.vocab_size) if constrained else None
     )

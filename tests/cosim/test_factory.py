@@ -72,7 +72,11 @@ def test_cells_on_one_narrow_uplink_wait_for_each_other() -> None:
     """The textual baseline uplinks a JPEG per check: eight cells on one 1 MHz uplink
     process fewer frames per cell-second than one cell alone (each upload waits its turn;
     measured 0.57 of the lone cell's rate, asserted below 0.75)."""
-    fixed = ["fdr.framework=textual_constraint", "cosim.horizon=25 s"]
+    fixed = [
+        "fdr.framework=textual_constraint",
+        "cosim.horizon=25 s",
+        "cosim.text_description.perception=truth",  # the networks add nothing to this check
+    ]
     (one,) = FactoryEpisode(_spec(*fixed, "cosim.factory.cells=1"), 0).run()
     eight = FactoryEpisode(_spec(*fixed, "cosim.factory.cells=8"), 0).run()
     rate_one = one.frames_processed / one.sim_time_s

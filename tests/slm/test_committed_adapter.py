@@ -39,7 +39,6 @@ def test_committed_adapter_reaches_its_card_validity(smollm2_gguf):
     import jsonschema
 
     from gocfdr_des.results.store import read_jsonl
-    from gocfdr_des.slm.ct2_engine import load_ct2_student
     from gocfdr_des.slm.evaluate import REFERENCE_LABEL, test_prompts
     from gocfdr_des.slm.execution import task_schema
 
@@ -47,7 +46,10 @@ def test_committed_adapter_reaches_its_card_validity(smollm2_gguf):
     stated = card["results"][LABEL]["schema_valid"]
     card_lo, _ = wilson_interval(stated["k"], card["results"][LABEL]["n"])
     rows = test_prompts(ADAPTER / "data", PROMPTS)
-    engine = load_ct2_student(ADAPTER, "int8", threads=1)
+    from gocfdr_des.slm.registry import in_loop_student
+
+    # the in-loop engine's own load (CTranslate2 int8), shared with the scenario check below
+    engine = in_loop_student(str(ADAPTER), "ct2-int8")
     reference = {
         (a["task"], a["replication"]): a["text"]
         for a in read_jsonl(ADAPTER / "eval_answers.jsonl")
