@@ -27,22 +27,18 @@ def _alone_s(spec, replication: int) -> tuple[float, float]:
     """Each cell of the factory run alone: summed wall time and summed simulated time."""
     from gocfdr_des.cosim.episode_config import EpisodeConfig
     from gocfdr_des.cosim.episode_draws import episode_draws, framework_plan_for
-    from gocfdr_des.cosim.factory import cell_task
+    from gocfdr_des.cosim.factory import cell_spec
     from gocfdr_des.cosim.simpy_episode import CosimEpisode
 
     assert spec.fdr is not None and spec.cosim is not None and spec.cosim.factory is not None
     wall_s = sim_s = 0.0
     for c in range(spec.cosim.factory.cells):
-        task = cell_task(spec, c)
-        cell_spec = spec.model_copy(update={"fdr": spec.fdr.model_copy(update={"task": task})})
+        alone = cell_spec(spec, c)
         start = time.perf_counter()
-        draws = episode_draws(cell_spec, replication, c)
+        draws = episode_draws(alone, replication, c)
         assert draws.fault_kind is not None
-        episode = CosimEpisode(
-            EpisodeConfig.from_spec(cell_spec),
-            framework_plan_for(cell_spec, draws.fault_kind),
-            draws,
-        )
+        plan = framework_plan_for(alone, draws.fault_kind)
+        episode = CosimEpisode(EpisodeConfig.from_spec(alone), plan, draws)
         result = episode.run()
         wall_s += time.perf_counter() - start
         sim_s += result.sim_time_s

@@ -34,11 +34,19 @@ from gocfdr_des.cosim.physics_recovery import PhysicsRecovery
 from gocfdr_des.cosim.shared_cell import SharedCell
 from gocfdr_des.cosim.simpy_episode import CosimEpisode
 from gocfdr_des.errors import ScenarioError
+from gocfdr_des.frameworks.plan import FrameworkPlan
 from gocfdr_des.scenario.cosim_schema import FactoryConfig
 from gocfdr_des.scenario.schema import ScenarioSpec
 from gocfdr_des.sim.wiring import Network, wire_network
 
-__all__ = ["FactoryCell", "FactoryEpisode", "cell_distances_m", "cell_positions_m", "cell_task"]
+__all__ = [
+    "FactoryCell",
+    "FactoryEpisode",
+    "cell_distances_m",
+    "cell_positions_m",
+    "cell_spec",
+    "cell_task",
+]
 
 
 def cell_positions_m(cells: int, spacing_m: float) -> list[tuple[float, float]]:
@@ -70,8 +78,10 @@ def cell_task(spec: ScenarioSpec, cell: int) -> str:
     return tasks[cell % len(tasks)] if tasks else spec.fdr.task
 
 
-def _task_spec(spec: ScenarioSpec, task: str) -> ScenarioSpec:
+def cell_spec(spec: ScenarioSpec, cell: int) -> ScenarioSpec:
+    """The scenario of cell ``cell`` alone: the factory's, with the cell's task."""
     assert spec.fdr is not None
+    task = cell_task(spec, cell)
     if task == spec.fdr.task:
         return spec
     if task not in spec.fdr.tasks:
@@ -116,11 +126,11 @@ class FactoryEpisode:
             self.env, spec, replication, distances, fdr.serving.gpus, downlink=True
         )
         configs: dict[str, EpisodeConfig] = {}
-        plans: dict[tuple[str, str], object] = {}
+        plans: dict[tuple[str, str], FrameworkPlan] = {}
         self.cells: list[FactoryCell] = []
         for c, distance_m in enumerate(distances):
-            task = cell_task(spec, c)
-            task_spec = _task_spec(spec, task)
+            task_spec = cell_spec(spec, c)
+            task = task_spec.fdr.task  # type: ignore[union-attr]
             config = configs.get(task) or configs.setdefault(
                 task, EpisodeConfig.from_spec(task_spec)
             )
@@ -132,7 +142,7 @@ class FactoryEpisode:
             )
             episode = CosimEpisode(
                 config,
-                plan,  # type: ignore[arg-type]
+                plan,
                 draws,
                 strategy=strategy_for(task_spec, kind) if strategy_for is not None else None,
                 cell=SharedCell(self.env, self.network, c),

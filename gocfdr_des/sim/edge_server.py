@@ -4,8 +4,8 @@
 :class:`~gocfdr_des.sim.gpu_pool.GpuPool` for its whole TTFT + TPOT time, so concurrent
 requests of one model queue behind each other.
 
-``continuous`` (``fdr.serving.batching.mode``): each deployed model has one serving engine
-(:class:`~gocfdr_des.compute.batching.BatchEngine`, vLLM-like). A modelled request joins its
+``continuous`` (``fdr.serving.batching.mode``): each deployed model has serving engines
+(:class:`~gocfdr_des.compute.batching.BatchEngine`, vLLM-like). A modelled request joins one
 engine's waiting queue; while the engine holds any request it holds its model's
 tensor-parallel group of the pool (taken at the priority of the request that woke it, so
 detection stages and other models' engines queue for the rest) and runs steps back to back:

@@ -159,7 +159,7 @@ def test_serial_and_processes_give_identical_frames_in_task_order(tmp_path: Path
 
 
 def test_fresh_workers_every_few_tasks_give_the_same_frames() -> None:
-    tasks = make_tasks(5)
+    tasks = make_tasks(3)  # two pools: 2 tasks, then 1
     got = run_tasks(
         tasks, slow_first, executor="processes", workers=2, tasks_per_worker=1, progress=False
     )

@@ -26,13 +26,20 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 
-__all__ = ["capacity_figure", "capacity_line", "capacity_markdown", "capacity_table"]
+__all__ = [
+    "capacity_figure",
+    "capacity_line",
+    "capacity_markdown",
+    "capacity_table",
+    "cell_markdown",
+]
 
 _POINT_KEYS = ["framework", "serving", "edge_gpus", "bandwidth_hz", "cells"]
 
 
-def _p95(values: np.ndarray) -> float:
-    return float(np.quantile(values, 0.95, method="inverted_cdf")) if len(values) else math.nan
+def _quantile(values: np.ndarray, q: float) -> float:
+    """The empirical ``q`` quantile, no interpolation (an infinite value stays one)."""
+    return float(np.quantile(values, q, method="inverted_cdf")) if len(values) else math.nan
 
 
 def capacity_table(episodes: pd.DataFrame) -> pd.DataFrame:
@@ -50,10 +57,8 @@ def capacity_table(episodes: pd.DataFrame) -> pd.DataFrame:
                 "episodes": len(group),
                 "success_rate": float(group["success"].mean()),
                 "collision_rate": float(group["collision"].mean()),
-                "fdr_p95_s": _p95(fdr),
-                "fdr_median_s": float(np.quantile(fdr, 0.5, method="inverted_cdf"))
-                if len(fdr)
-                else math.nan,
+                "fdr_p95_s": _quantile(fdr, 0.95),
+                "fdr_median_s": _quantile(fdr, 0.5),
                 "deadline_s": deadline_s,
                 "deadline_misses": misses,
                 "miss_rate": misses / len(fdr) if len(fdr) else math.nan,
