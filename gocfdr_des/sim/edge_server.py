@@ -24,7 +24,7 @@ from __future__ import annotations
 
 from collections.abc import Generator, Sequence
 from dataclasses import dataclass, field
-from typing import Any, Protocol
+from typing import TYPE_CHECKING, Any, Protocol
 
 import numpy as np
 import simpy
@@ -34,6 +34,9 @@ from gocfdr_des.frameworks.serving import CallCost
 from gocfdr_des.results.records import StageRecord
 from gocfdr_des.sim.frames import Frame
 from gocfdr_des.sim.gpu_pool import GpuPool
+
+if TYPE_CHECKING:
+    from gocfdr_des.scenario.fdr_schema import BatchingConfig
 
 __all__ = ["EdgeServer", "ServingMode", "batches_group", "serve_exclusive", "serve_group"]
 
@@ -48,7 +51,7 @@ class ServingMode:
     replicas: int | None = None  # engines per model (None: gpus // tp)
 
     @classmethod
-    def from_config(cls, batching, stack: str | None) -> ServingMode:
+    def from_config(cls, batching: BatchingConfig, stack: str | None) -> ServingMode:
         """From a :class:`~gocfdr_des.scenario.fdr_schema.BatchingConfig` (``fitted``: the
         stack's per-request step cost fitted to the published batched runs)."""
         if batching.mode != "continuous":
