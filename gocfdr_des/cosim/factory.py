@@ -84,11 +84,6 @@ def cell_spec(spec: ScenarioSpec, cell: int) -> ScenarioSpec:
     task = cell_task(spec, cell)
     if task == spec.fdr.task:
         return spec
-    if task not in spec.fdr.tasks:
-        raise ScenarioError(
-            f"task {task!r} has no entry in fdr.tasks (its recovery motions)",
-            path="cosim.factory.tasks",
-        )
     return spec.model_copy(update={"fdr": spec.fdr.model_copy(update={"task": task})})
 
 

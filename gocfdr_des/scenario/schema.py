@@ -417,6 +417,20 @@ class ScenarioSpec(StrictModel):
         return self
 
     @model_validator(mode="after")
+    def _factory_tasks_known(self) -> ScenarioSpec:
+        """Every task of ``cosim.factory.tasks`` has its ``fdr.tasks`` entry (its recovery
+        motions), checked at load rather than in a worker mid-run."""
+        factory = self.cosim.factory if self.cosim is not None else None
+        if factory is not None and self.fdr is not None:
+            missing = [t for t in factory.tasks if t not in self.fdr.tasks]
+            if missing:
+                raise ValueError(
+                    f"cosim.factory.tasks {missing} have no entry in fdr.tasks (known: "
+                    f"{', '.join(sorted(self.fdr.tasks))})"
+                )
+        return self
+
+    @model_validator(mode="after")
     def _sensitivity_inputs(self) -> ScenarioSpec:
         if self.sensitivity is not None:
             if self.cosim is not None:

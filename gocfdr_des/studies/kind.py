@@ -41,9 +41,9 @@ class StudyKind:
     report: Callable[[Path], Path]
     task_unit: str = "point"
     """What one task of ``tasks`` is, for the progress bar."""
-    tasks_per_worker: Callable[[Scenario], int | None] | None = None
+    tasks_per_worker: Callable[[Scenario], int | None] = lambda _scenario: None
     """How many of the scenario's tasks one pool worker runs before a fresh one replaces it
-    (None, or a function returning None: the worker lives for the whole run)."""
+    (None: the worker lives for the whole run)."""
     per_point: str | None = None
     """What each of a point's tasks stands for when a point runs as several tasks (the
     latency kind: one per ``scheme``), for :meth:`progress_label`."""

@@ -104,7 +104,7 @@ def _run(
             executor=chosen,
             desc=kind.progress_label(scenario, tasks),
             unit=kind.task_unit,
-            tasks_per_worker=kind.tasks_per_worker(scenario) if kind.tasks_per_worker else None,
+            tasks_per_worker=kind.tasks_per_worker(scenario),
             **options,
         )
     except KeyboardInterrupt:

@@ -87,3 +87,14 @@ def test_cells_on_one_narrow_uplink_wait_for_each_other() -> None:
 def test_an_unknown_cell_task_is_refused_with_its_path() -> None:
     with pytest.raises(ScenarioError, match=r"cosim\.factory\.tasks"):
         _spec("cosim.factory.tasks=[welding]")
+
+
+def test_a_cell_task_without_its_fdr_entry_is_refused_at_load() -> None:
+    from pydantic import ValidationError
+
+    from gocfdr_des.scenario.schema import ScenarioSpec
+
+    data = _spec().model_dump(mode="json", by_alias=True)
+    del data["fdr"]["tasks"]["parcel_palletising"]
+    with pytest.raises(ValidationError, match=r"cosim\.factory\.tasks \['parcel_palletising'\]"):
+        ScenarioSpec.model_validate(data)

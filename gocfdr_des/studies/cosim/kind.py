@@ -22,6 +22,7 @@ import pandas as pd
 from gocfdr_des.results import files
 from gocfdr_des.results.store import RunStore
 from gocfdr_des.scenario.loader import Scenario
+from gocfdr_des.scenario.schema import ScenarioSpec
 from gocfdr_des.studies import sweep
 from gocfdr_des.studies.cosim.motions import has_variants, motion_samples, write_motion_files
 from gocfdr_des.studies.cosim.point import CosimPayload, simulate_cosim_point
@@ -59,9 +60,8 @@ def tasks(scenario: Scenario, out_dir: Path | None) -> list[Task]:
     count = scenario.spec.replications.count
     found: list[Task] = []
     for point in scenario.points:
-        cosim = point.spec.cosim
         # a factory replication is as many episodes as it has cells: one per task
-        per_task = 1 if cosim is not None and cosim.factory is not None else EPISODES_PER_TASK
+        per_task = 1 if _factory(point.spec) else EPISODES_PER_TASK
         for first in range(0, count, per_task):
             stop = min(first + per_task, count)
             payload = CosimPayload(
@@ -82,16 +82,16 @@ def result_tables(scenario: Scenario, rows: pd.DataFrame, points: pd.DataFrame) 
         "stages": stages,
         "summary": cosim_summary(episodes, scenario.spec.statistics.confidence),
     }
-    if not _factory(scenario):  # the DES has one cell per point: nothing to reconcile with
+    if not _factory(scenario.spec):  # the DES has one cell per point: nothing to reconcile with
         tables["reconciliation"] = reconcile(
             des_categories(scenario), cosim_categories(episodes, stages)
         )
     return CosimRunResult(tables)
 
 
-def _factory(scenario: Scenario) -> bool:
-    cosim = scenario.spec.cosim
-    return cosim is not None and cosim.factory is not None
+def _factory(spec: ScenarioSpec) -> bool:
+    """Whether the scenario runs factories of many cells (``cosim.factory``)."""
+    return spec.cosim is not None and spec.cosim.factory is not None
 
 
 def write(scenario: Scenario, result: CosimRunResult, out_dir: Path) -> None:
@@ -107,7 +107,7 @@ def write(scenario: Scenario, result: CosimRunResult, out_dir: Path) -> None:
     if "reconciliation" in tables:
         runs.write_table(files.RECONCILIATION_CSV, tables["reconciliation"])
     # a variant's motions have no file of their own; a factory's cells are not motion keys
-    if not has_variants(tables["episodes"]) and not _factory(scenario):
+    if not has_variants(tables["episodes"]) and not _factory(scenario.spec):
         samples = motion_samples(tables["episodes"], tables["stages"])
         write_motion_files(samples, runs.path(files.MOTION_DURATIONS_DIR), scenario.spec.name)
 
@@ -121,7 +121,7 @@ tasks bounds it."""
 
 
 def _tasks_per_worker(scenario: Scenario) -> int | None:
-    return FACTORY_TASKS_PER_WORKER if _factory(scenario) else None
+    return FACTORY_TASKS_PER_WORKER if _factory(scenario.spec) else None
 
 
 KIND = StudyKind(
